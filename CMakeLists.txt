@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.20)
+project(sloop VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Header-only C++20 library for statically sized feedback loops")
+
+# Tests, examples and benchmarks are built only when sloop is the top-level
+# project, so that add_subdirectory(sloop) in a user's tree stays quiet.
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(SLOOP_TOP_LEVEL ON)
+else()
+  set(SLOOP_TOP_LEVEL OFF)
+endif()
+
+option(SLOOP_BUILD_TESTS "Build the sloop tests" ${SLOOP_TOP_LEVEL})
+option(SLOOP_BUILD_EXAMPLES "Build the sloop examples" ${SLOOP_TOP_LEVEL})
+option(SLOOP_BUILD_BENCHMARKS "Build the sloop benchmarks" ${SLOOP_TOP_LEVEL})
+option(SLOOP_INSTALL "Generate the install target" ${SLOOP_TOP_LEVEL})
+set(SLOOP_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder of the real data sets (tests that need it skip when it is missing)")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(GNUInstallDirs)
+
+add_library(sloop INTERFACE)
+add_library(sloop::sloop ALIAS sloop)
+target_compile_features(sloop INTERFACE cxx_std_20)
+target_link_libraries(sloop INTERFACE Eigen3::Eigen)
+target_include_directories(sloop INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+if(SLOOP_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS sloop EXPORT sloopTargets)
+  install(EXPORT sloopTargets NAMESPACE sloop::
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/sloop)
+  configure_package_config_file(cmake/sloopConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/sloopConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/sloop)
+  # Header-only: any architecture may consume it.
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sloopConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sloopConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/sloopConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/sloop)
+endif()
+
+if(SLOOP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SLOOP_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(SLOOP_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

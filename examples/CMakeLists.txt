@@ -1,0 +1,14 @@
+# Every examples/*.cpp is one program, sloop_<name>. Examples may use CLI11
+# for options (a Debian package); the library itself needs only Eigen.
+find_package(CLI11 CONFIG QUIET)
+file(GLOB SLOOP_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src IN LISTS SLOOP_EXAMPLES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(sloop_${name} ${src})
+  target_link_libraries(sloop_${name} PRIVATE sloop::sloop)
+  target_compile_definitions(sloop_${name} PRIVATE SLOOP_DATA_DIR="${SLOOP_DATA_DIR}")
+  if(CLI11_FOUND)
+    target_link_libraries(sloop_${name} PRIVATE CLI11::CLI11)
+    target_compile_definitions(sloop_${name} PRIVATE SLOOP_HAVE_CLI11=1)
+  endif()
+endforeach()

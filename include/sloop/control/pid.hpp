@@ -1,0 +1,97 @@
+#pragma once
+// Digital PID in parallel form, kp + ki/s + kd s/(tf s + 1), run once per
+// sample: forward-Euler integral, backward-Euler derivative filter (stable
+// for every tf >= 0; tf = 0 gives the plain backward difference), optional
+// derivative on the measurement, and anti-windup against the drive's limits.
+
+#include <sloop/core/concepts.hpp>
+
+#include <cmath>
+
+namespace sloop {
+
+enum class anti_windup {
+    none,              // integrate whatever the drive does
+    clamping,          // stop integrating while saturated and the error pushes further out
+    back_calculation,  // bleed the integrator by (applied - commanded) / tracking_time
+};
+
+enum class derivative_on { error, measurement };
+
+template <class S>
+struct pid {
+    using scalar_type = S;
+    static constexpr int inputs = 1;
+    static constexpr int outputs = 1;
+
+    S kp = S(0);
+    S ki = S(0);
+    S kd = S(0);
+    S tf = S(0);  // derivative filter time constant, seconds
+    anti_windup windup = anti_windup::clamping;
+    derivative_on derivative = derivative_on::error;
+    // Back-calculation time constant; 0 picks sqrt(Ti Td) (Astrom & Hagglund),
+    // or Ti when there is no derivative action.
+    S tracking_time = S(0);
+
+    struct state_type {
+        S integral = S(0);  // ki * integral of the error, in command units
+        S filtered = S(0);  // output of the derivative filter
+        S previous = S(0);  // previous input of the derivative (error or -y)
+    };
+
+    [[nodiscard]] state_type initial_state() const { return {}; }
+
+    [[nodiscard]] vector<S, 1> step(state_type& s, const vector<S, 1>& r, const vector<S, 1>& y, S dt,
+                                    const limits<S, 1>& range) const {
+        const S e = r(0) - y(0);
+        const S din = derivative == derivative_on::error ? e : S(-y(0));
+        const S d = (tf * s.filtered + kd * (din - s.previous)) / (tf + dt);
+        const S u = kp * e + s.integral + d;
+        const S lo = range.lower(0);
+        const S hi = range.upper(0);
+        switch (windup) {
+            case anti_windup::none:
+                s.integral += ki * dt * e;
+                break;
+            case anti_windup::clamping: {
+                const double push = value_of(ki * e);
+                const bool held = (value_of(u) > value_of(hi) && push > 0.0) ||
+                                  (value_of(u) < value_of(lo) && push < 0.0);
+                if (!held) s.integral += ki * dt * e;
+                break;
+            }
+            case anti_windup::back_calculation: {
+                const S applied = value_of(u) > value_of(hi) ? hi : (value_of(u) < value_of(lo) ? lo : u);
+                s.integral += dt * (ki * e + (applied - u) / effective_tracking_time(dt));
+                break;
+            }
+        }
+        s.filtered = d;
+        s.previous = din;
+        return vector<S, 1>::Constant(u);
+    }
+
+    // Never below dt: a faster bleed than one sample makes the recursion oscillate.
+    [[nodiscard]] S effective_tracking_time(S dt) const {
+        using std::sqrt;
+        S t = tracking_time;
+        if (!(value_of(t) > 0.0)) {
+            const bool has_i = value_of(ki) != 0.0 && value_of(kp) != 0.0;
+            if (has_i && value_of(kd) != 0.0)
+                t = sqrt((kp / ki) * (kd / kp));
+            else if (has_i)
+                t = kp / ki;
+            else
+                t = dt;
+        }
+        return value_of(t) < value_of(dt) ? dt : t;
+    }
+
+    template <class T>
+    [[nodiscard]] pid<T> cast() const {
+        return {T(kp), T(ki), T(kd), T(tf), windup, derivative, T(tracking_time)};
+    }
+};
+
+}  // namespace sloop

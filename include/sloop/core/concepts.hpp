@@ -1,0 +1,123 @@
+#pragma once
+// The concepts every block satisfies: Plant, Controller, Reference and
+// StaticBlock, each built from named parts so that a compiler error names the
+// part that is missing rather than a line deep inside a kernel.
+
+#include <sloop/core/types.hpp>
+
+#include <concepts>
+
+namespace sloop {
+
+// ---- parts shared by every block -------------------------------------------
+
+template <class B>
+concept HasScalar = requires { typename B::scalar_type; };
+
+template <class B>
+concept HasState = requires(const B& b) {
+    typename B::state_type;
+    { b.initial_state() } -> std::convertible_to<typename B::state_type>;
+};
+
+// Input and output counts are compile-time ints, as Eigen's dimensions are.
+template <class B>
+concept HasSignalSizes = requires {
+    { B::inputs } -> std::convertible_to<int>;
+    { B::outputs } -> std::convertible_to<int>;
+} && (B::inputs > 0) && (B::outputs > 0);
+
+template <class B>
+using scalar_t = typename B::scalar_type;
+
+template <class B>
+using input_t = vector<scalar_t<B>, B::inputs>;
+
+template <class B>
+using output_t = vector<scalar_t<B>, B::outputs>;
+
+// ---- plants ----------------------------------------------------------------
+
+template <class P>
+concept HasStateCount = requires {
+    { P::states } -> std::convertible_to<int>;
+} && (P::states >= 0);
+
+// Output equation y = h(x, u).
+template <class P>
+concept HasOutputMap = requires(const P& p, const typename P::state_type& x, const input_t<P>& u) {
+    { p.output(x, u) } -> std::convertible_to<output_t<P>>;
+};
+
+// Continuous-time dynamics dx/dt = f(x, u); a nonlinear plant is advanced by
+// a fixed-step integrator between controller samples.
+template <class P>
+concept HasDynamics = requires(const P& p, const typename P::state_type& x, const input_t<P>& u) {
+    { p.derivative(x, u) } -> std::convertible_to<typename P::state_type>;
+};
+
+template <class P>
+concept Plant = HasScalar<P> && HasSignalSizes<P> && HasStateCount<P> && HasState<P> &&
+                HasOutputMap<P> && HasDynamics<P>;
+
+// A linear plant exposes its matrices, which lets the loop advance it exactly
+// (zero-order hold) and lets analysis form the closed loop in closed form.
+template <class P>
+concept HasStateSpaceMatrices = requires(const P& p) {
+    { p.A } -> std::convertible_to<matrix<scalar_t<P>, P::states, P::states>>;
+    { p.B } -> std::convertible_to<matrix<scalar_t<P>, P::states, P::inputs>>;
+    { p.C } -> std::convertible_to<matrix<scalar_t<P>, P::outputs, P::states>>;
+    { p.D } -> std::convertible_to<matrix<scalar_t<P>, P::outputs, P::inputs>>;
+};
+
+template <class P>
+concept LinearPlant = Plant<P> && HasStateSpaceMatrices<P>;
+
+// ---- controllers -----------------------------------------------------------
+
+// One sample of a digital controller: from reference r and measurement y,
+// emit the command and advance the internal state; `range` is where the
+// drive chain acts linearly on that command (for anti-windup).
+template <class C>
+concept HasControlStep = requires(const C& c, typename C::state_type& s, const input_t<C>& r, const input_t<C>& y, scalar_t<C> dt,
+                                  const limits<scalar_t<C>, C::outputs>& range) {
+    { c.step(s, r, y, dt, range) } -> std::convertible_to<output_t<C>>;
+};
+
+// Controllers take reference and measurement of the same size (inputs) and
+// produce the command (outputs).
+template <class C>
+concept Controller = HasScalar<C> && HasSignalSizes<C> && HasState<C> && HasControlStep<C>;
+
+// ---- references ------------------------------------------------------------
+
+template <class R>
+concept HasValueAt = requires(const R& r, scalar_t<R> t) {
+    { r.value(t) } -> std::convertible_to<scalar_t<R>>;
+};
+
+template <class R>
+concept Reference = HasScalar<R> && HasValueAt<R>;
+
+// ---- static blocks (gain, saturation, their series) -------------------------
+
+template <class B>
+concept HasApply = requires(const B& b, const input_t<B>& u) {
+    { b(u) } -> std::convertible_to<output_t<B>>;
+};
+
+template <class B>
+concept HasInputLimits = requires(const B& b) {
+    { b.input_limits() } -> std::convertible_to<limits<scalar_t<B>, B::inputs>>;
+};
+
+template <class B>
+concept StaticBlock = HasScalar<B> && HasSignalSizes<B> && HasApply<B> && HasInputLimits<B>;
+
+// A static block that is linear (a gain): what analysis of a linear loop needs.
+template <class B>
+concept LinearStaticBlock = StaticBlock<B> && requires(const B& b) {
+    { b.linear_map() } -> std::convertible_to<matrix<scalar_t<B>, B::outputs, B::inputs>>;
+};
+
+}  // namespace sloop

@@ -1,0 +1,63 @@
+#pragma once
+// The sampled-data recursion every loop kernel shares (architecture.md,
+// meaning 2): at t_k = k dt the controller reads r(t_k) and the measurement,
+// emits a command, the drive shapes it, and the plant advances over [t_k,
+// t_k + dt) with that input held. An observer sees each sample. Fixed-size
+// state only: no allocation, no virtual call.
+
+#include <sloop/loop/closed_loop.hpp>
+#include <sloop/sim/horizon.hpp>
+#include <sloop/sim/stepper.hpp>
+
+namespace sloop {
+
+template <class K, int Ny, int Nc, int Nu>
+struct sample {
+    long long k;
+    K t;
+    const vector<K, Ny>& r;
+    const vector<K, Ny>& y;
+    const vector<K, Nc>& u;  // controller command
+    const vector<K, Nu>& v;  // drive output, the plant's input
+    const vector<K, Ny>& e;  // r - y
+};
+
+template <class L>
+using sample_t = sample<typename L::scalar_type, L::measured, L::commands, L::actuated>;
+
+struct run_options {
+    rk4_options integrator{};
+};
+
+// Runs the loop over the horizon; obs(sample) is called once per sample.
+// Returns false (and stops) as soon as the error is no longer finite.
+template <ClosedLoop L, class Observer>
+bool run(const L& loop, const horizon<double>& h, Observer&& obs, run_options opt = {}) {
+    using K = typename L::scalar_type;
+    constexpr int Ny = L::measured, Nc = L::commands, Nu = L::actuated;
+    const long long n = h.steps();
+    const auto stepper = make_stepper<K>(loop.plant, h.dt, opt.integrator);
+    const auto& controller = cast_scalar<K>(loop.controller);
+    const auto& drive = cast_scalar<K>(loop.drive);
+    const limits<K, Nc> range = drive.input_limits();
+    const K dt = K(h.dt);
+
+    auto x = stepper.initial_state();
+    auto cs = controller.initial_state();
+    vector<K, Nu> v = vector<K, Nu>::Zero();
+    vector<K, Ny> r;
+    for (long long k = 0; k < n; ++k) {
+        const double t = static_cast<double>(k) * h.dt;
+        r(0) = K(loop.reference.value(static_cast<scalar_t<typename L::reference_type>>(t)));
+        const vector<K, Ny> y = stepper.output(x, v);
+        const vector<K, Ny> e = r - y;
+        if (!is_finite(e(0))) return false;
+        const vector<K, Nc> u = controller.step(cs, r, y, dt, range);
+        v = drive(u);
+        obs(sample<K, Ny, Nc, Nu>{k, K(t), r, y, u, v, e});
+        stepper.advance(x, v);
+    }
+    return true;
+}
+
+}  // namespace sloop

@@ -1,0 +1,87 @@
+#pragma once
+// How the loop advances a plant over one controller sample with its input
+// held: exactly (zero-order hold) for a linear plant, by fixed-step RK4 with
+// sub-steps for any other plant, or by the plant's own sampled(dt) when it
+// provides one (a plant that knows a better way to step itself).
+
+#include <sloop/core/concepts.hpp>
+#include <sloop/sim/discretize.hpp>
+
+#include <type_traits>
+
+namespace sloop {
+
+// Converts a value to scalar K only when it is not already K.
+template <class K, class T>
+decltype(auto) cast_scalar(const T& block) {
+    if constexpr (std::is_same_v<scalar_t<T>, K>) {
+        return (block);
+    } else {
+        return block.template cast<K>();
+    }
+}
+
+template <class K, int Nx, int Nu, int Ny>
+struct zoh_stepper {
+    using scalar_type = K;
+    using state_type = vector<K, Nx>;
+    matrix<K, Nx, Nx> A;
+    matrix<K, Nx, Nu> B;
+    matrix<K, Ny, Nx> C;
+    matrix<K, Ny, Nu> D;
+
+    [[nodiscard]] state_type initial_state() const { return state_type::Zero(); }
+    [[nodiscard]] vector<K, Ny> output(const state_type& x, const vector<K, Nu>& u) const { return C * x + D * u; }
+    void advance(state_type& x, const vector<K, Nu>& u) const { x = A * x + B * u; }
+};
+
+struct rk4_options {
+    int substeps = 8;
+};
+
+template <class K, Plant P>
+struct rk4_stepper {
+    using scalar_type = K;
+    using state_type = typename P::state_type;
+    P plant;
+    K h;  // sub-step length
+    int substeps;
+
+    [[nodiscard]] state_type initial_state() const { return plant.initial_state(); }
+    [[nodiscard]] auto output(const state_type& x, const vector<K, P::inputs>& u) const { return plant.output(x, u); }
+    void advance(state_type& x, const vector<K, P::inputs>& u) const {
+        for (int i = 0; i < substeps; ++i) {
+            const state_type k1 = plant.derivative(x, u);
+            const state_type k2 = plant.derivative(x + (h / K(2)) * k1, u);
+            const state_type k3 = plant.derivative(x + (h / K(2)) * k2, u);
+            const state_type k4 = plant.derivative(x + h * k3, u);
+            x = x + (h / K(6)) * (k1 + K(2) * k2 + K(2) * k3 + k4);
+        }
+    }
+};
+
+template <class P, class S>
+concept SelfSampling = requires(const P& p, S dt) { p.sampled(dt); };
+
+// The stepper for plant p at sample time dt, running on scalar K.
+template <class K, Plant P>
+[[nodiscard]] auto make_stepper(const P& p, double dt, rk4_options opt = {}) {
+    if constexpr (SelfSampling<P, double>) {
+        return p.sampled(dt);
+    } else if constexpr (LinearPlant<P>) {
+        using S = scalar_t<P>;
+        const state_space<S, P::states, P::inputs, P::outputs> ss{p.A, p.B, p.C, p.D};
+        const auto d = zoh(ss, S(dt));
+        return zoh_stepper<K, P::states, P::inputs, P::outputs>{
+            d.A.template cast<K>(), d.B.template cast<K>(), d.C.template cast<K>(), d.D.template cast<K>()};
+    } else {
+        static_assert(std::is_same_v<scalar_t<P>, K> || requires { p.template cast<K>(); },
+                      "make_stepper: a nonlinear plant on another scalar must provide cast<K>()");
+        const auto& q = cast_scalar<K>(p);
+        using Q = std::remove_cvref_t<decltype(q)>;
+        const int n = opt.substeps < 1 ? 1 : opt.substeps;
+        return rk4_stepper<K, Q>{q, K(dt / n), n};
+    }
+}
+
+}  // namespace sloop

@@ -1,0 +1,77 @@
+# One test executable per layer folder (tests/<layer>/*_test.cpp), so that a
+# new test file needs no edit here. tests/static holds static_assert-only
+# translation units, tests/compile_fail programs that must not compile, and
+# tests/consumer the two projects that consume sloop as a package.
+
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+set(SLOOP_TEST_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+function(sloop_test_target name)
+  target_link_libraries(${name} PRIVATE sloop::sloop)
+  target_compile_options(${name} PRIVATE ${SLOOP_TEST_WARNINGS})
+  target_compile_definitions(${name} PRIVATE SLOOP_DATA_DIR="${SLOOP_DATA_DIR}"
+                                             SLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+file(GLOB SLOOP_TEST_LAYERS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS SLOOP_TEST_LAYERS)
+  get_filename_component(layer ${dir} NAME)
+  if(NOT IS_DIRECTORY ${dir} OR layer MATCHES "^(static|compile_fail|consumer|support)$")
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(sloop_${layer}_tests ${sources})
+  sloop_test_target(sloop_${layer}_tests)
+  target_include_directories(sloop_${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(sloop_${layer}_tests PRIVATE Catch2::Catch2WithMain)
+  if(EXISTS ${dir}/extra.cmake)
+    include(${dir}/extra.cmake)  # extra links (MPFR, NLopt) for that layer
+  endif()
+  catch_discover_tests(sloop_${layer}_tests TEST_PREFIX "${layer}: "
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endforeach()
+
+# static_assert-only tests: compiling them is the test; the program does nothing.
+file(GLOB SLOOP_STATIC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/static/*_test.cpp)
+if(SLOOP_STATIC_TESTS)
+  add_executable(sloop_static_tests ${SLOOP_STATIC_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/static/main.cpp)
+  sloop_test_target(sloop_static_tests)
+  add_test(NAME "static: concept checks compile" COMMAND sloop_static_tests)
+endif()
+
+# Each compile_fail/*.cpp names its expected diagnostic on a first line
+# `// expect: <regex>`. Built with SLOOP_FAILTEST_OK it must compile; without
+# it the compiler must fail with that message.
+get_target_property(SLOOP_EIGEN_INC Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+file(GLOB SLOOP_FAIL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
+foreach(src IN LISTS SLOOP_FAIL_TESTS)
+  get_filename_component(name ${src} NAME_WE)
+  file(STRINGS ${src} expect_line REGEX "^// expect: " LIMIT_COUNT 1)
+  string(REGEX REPLACE "^// expect: " "" expect "${expect_line}")
+  set(cmd ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include)
+  foreach(inc IN LISTS SLOOP_EIGEN_INC)
+    list(APPEND cmd -I${inc})
+  endforeach()
+  add_test(NAME "compile_fail: ${name}_ok" COMMAND ${cmd} -DSLOOP_FAILTEST_OK ${src})
+  add_test(NAME "compile_fail: ${name}_ko" COMMAND ${cmd} ${src})
+  set_tests_properties("compile_fail: ${name}_ko" PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
+endforeach()
+
+# Consumers: install into the build tree and build a project that uses
+# find_package(sloop); build another that uses add_subdirectory.
+set(SLOOP_CONSUMER_DIR ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+add_test(NAME "consumer: find_package"
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${SLOOP_CONSUMER_DIR}/package
+                 -DMODE=package -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+add_test(NAME "consumer: add_subdirectory"
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${SLOOP_CONSUMER_DIR}/subdir
+                 -DMODE=subdirectory -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties("consumer: find_package" "consumer: add_subdirectory"
+                     PROPERTIES PASS_REGULAR_EXPRESSION "consumer output: [0-9.e+-]+ 20000")

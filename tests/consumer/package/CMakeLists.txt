@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.20)
+project(sloop_consumer_package LANGUAGES CXX)
+find_package(sloop CONFIG REQUIRED)
+add_executable(contract ../contract.cpp)
+target_link_libraries(contract PRIVATE sloop::sloop)

@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.20)
+project(sloop_consumer_subdirectory LANGUAGES CXX)
+add_subdirectory(${SLOOP_SOURCE} sloop)
+if(SLOOP_BUILD_TESTS OR SLOOP_BUILD_EXAMPLES OR SLOOP_BUILD_BENCHMARKS)
+  message(FATAL_ERROR "sloop must not build its tests, examples or benchmarks as a subproject")
+endif()
+add_executable(contract ../contract.cpp)
+target_link_libraries(contract PRIVATE sloop::sloop)
