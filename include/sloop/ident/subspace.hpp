@@ -1,0 +1,180 @@
+#pragma once
+// The machinery N4SID and MOESP share: the block Hankel matrix of the data,
+// its LQ factor (Householder QR of the transpose, never the normal
+// equations), the weighted projection whose SVD gives the extended
+// observability matrix, A and C from its shift structure, then B, D and x0
+// by least squares on the simulated output (ident/bd_x0.hpp).
+
+#include <sloop/blocks/state_space.hpp>
+#include <sloop/ident/bd_x0.hpp>
+#include <sloop/ident/data.hpp>
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace sloop {
+
+struct subspace_options {
+    // Block rows i of the Hankel matrix (SLICOT's NOBR, Octave's 's'); 0 takes
+    // the rule of Octave's control package: min(2 Nx, Nx + 10), capped at
+    // floor((N + 1) / (2 (Nu + Ny + 1))) so that the Hankel matrix is tall.
+    int block_rows = 0;
+    bool feedthrough = false;  // estimate D (Octave's n4sid does; MATLAB's default does not)
+    bool estimate_x0 = true;   // false: the record starts at rest, x0 = 0
+    double dt = 1.0;           // sample time stored in the model
+    double rcond = 0.0;        // relative rank threshold of the pseudo-inverses; 0: machine precision
+};
+
+template <int Nx, int Nu, int Ny>
+struct subspace_result {
+    discrete_state_space<double, Nx, Nu, Ny> model;
+    vector<double, Nx> x0 = vector<double, Nx>::Zero();  // estimated initial state
+    Eigen::VectorXd singular_values;                     // of the weighted projection, i*Ny of them
+    int block_rows = 0;
+};
+
+enum class subspace_method { n4sid, moesp };
+
+namespace detail {
+
+inline int max_block_rows(Eigen::Index n, Eigen::Index nu, Eigen::Index ny) {
+    return static_cast<int>((n + 1) / (2 * (nu + ny + 1)));
+}
+
+inline int choose_block_rows(int requested, int order, Eigen::Index n, Eigen::Index nu, Eigen::Index ny,
+                             const char* who) {
+    const int cap = max_block_rows(n, nu, ny);
+    const int i = requested > 0 ? requested : std::min(std::min(2 * order, order + 10), cap);
+    if (requested < 0) throw std::invalid_argument(std::string(who) + ": block_rows must be positive (or 0 for the default)");
+    if (i > cap)
+        throw std::invalid_argument(std::string(who) + ": " + std::to_string(i) + " block rows need at least " +
+                                    std::to_string(2 * i * (nu + ny + 1) - 1) + " samples, the record has " +
+                                    std::to_string(n));
+    if (i <= order)
+        throw std::invalid_argument(std::string(who) + ": the order (" + std::to_string(order) +
+                                    ") must be smaller than the number of block rows (" + std::to_string(i) +
+                                    "); give more block rows or a longer record");
+    return i;
+}
+
+// Per-channel RMS, so that volts and micrometres weigh alike in the SVD.
+inline Eigen::VectorXd channel_rms(const Eigen::MatrixXd& m, const char* who, const char* what) {
+    Eigen::VectorXd s = (m.colwise().squaredNorm() / static_cast<double>(m.rows())).cwiseSqrt().transpose();
+    for (Eigen::Index j = 0; j < s.size(); ++j)
+        if (!(s(j) > 0.0))
+            throw std::invalid_argument(std::string(who) + ": " + what + " channel " + std::to_string(j) +
+                                        " is identically zero");
+    return s;
+}
+
+struct projection {
+    Eigen::MatrixXd left;           // left singular vectors of the weighted projection
+    Eigen::VectorXd singular_values;
+};
+
+// us, ys: scaled data, N x m and N x l. Rows of the Hankel matrix are ordered
+// [Uf; Up; Yp; Yf], so that the past Wp = [Up; Yp] is one contiguous block.
+inline projection weighted_projection(const Eigen::MatrixXd& us, const Eigen::MatrixXd& ys, int i,
+                                      subspace_method method, double rcond) {
+    const Eigen::Index m = us.cols(), l = ys.cols();
+    const Eigen::Index j = us.rows() - 2 * i + 1;
+    const Eigen::Index mi = m * i, li = l * i, r = 2 * (mi + li);
+    Eigen::MatrixXd ht(j, r);  // the block Hankel matrix, transposed
+    for (Eigen::Index t = 0; t < j; ++t) {
+        for (Eigen::Index k = 0; k < i; ++k) {
+            ht.block(t, k * m, 1, m) = us.row(t + i + k);
+            ht.block(t, mi + k * m, 1, m) = us.row(t + k);
+            ht.block(t, 2 * mi + k * l, 1, l) = ys.row(t + k);
+            ht.block(t, 2 * mi + li + k * l, 1, l) = ys.row(t + i + k);
+        }
+    }
+    ht /= std::sqrt(static_cast<double>(j));
+    Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(ht);  // in place: the Hankel matrix can be large
+    const Eigen::MatrixXd lower =
+        qr.matrixQR().topRows(r).template triangularView<Eigen::Upper>().toDenseMatrix().transpose();
+    const Eigen::Index p1 = mi, p2 = mi + li, p3 = li;
+    const Eigen::MatrixXd l32 = lower.block(p1 + p2, p1, p3, p2);
+    Eigen::MatrixXd o;
+    if (method == subspace_method::moesp) {
+        o = l32;  // Yf projected on the complement of Uf, restricted to the past
+    } else {
+        // Oblique projection of Yf along Uf on Wp: L32 L22^+ [L21 L22].
+        Eigen::BDCSVD<Eigen::MatrixXd> svd22(lower.block(p1, p1, p2, p2), Eigen::ComputeThinU | Eigen::ComputeThinV);
+        if (rcond > 0.0) svd22.setThreshold(rcond);
+        const Eigen::MatrixXd coeff = svd22.solve(l32.transpose()).transpose();  // L32 L22^+
+        o = coeff * lower.block(p1, 0, p2, p1 + p2);
+    }
+    Eigen::BDCSVD<Eigen::MatrixXd> svd(o, Eigen::ComputeThinU);
+    return {svd.matrixU(), svd.singularValues()};
+}
+
+template <int Nx, int Nu, int Ny, class DU, class DY>
+subspace_result<Nx, Nu, Ny> subspace_identify(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y,
+                                              const subspace_options& opt, subspace_method method,
+                                              const char* who) {
+    static_assert(Nx > 0 && Nu > 0 && Ny > 0, "the model order and the channel counts must be positive");
+    static_assert(DU::ColsAtCompileTime == Eigen::Dynamic || DU::ColsAtCompileTime == Nu,
+                  "the input must have one column per model input (rows are samples)");
+    static_assert(DY::ColsAtCompileTime == Eigen::Dynamic || DY::ColsAtCompileTime == Ny,
+                  "the output must have one column per model output (rows are samples)");
+    detail::check_io(u, y, 2, who);
+    if (u.cols() != Nu || y.cols() != Ny)
+        throw std::invalid_argument(std::string(who) + ": the data have " + std::to_string(u.cols()) + " input and " +
+                                    std::to_string(y.cols()) + " output columns, the model " + std::to_string(Nu) +
+                                    " and " + std::to_string(Ny) + " (rows are samples)");
+    if (!(opt.dt > 0.0) || !std::isfinite(opt.dt))
+        throw std::invalid_argument(std::string(who) + ": the sample time must be positive and finite");
+    const int i = choose_block_rows(opt.block_rows, Nx, u.rows(), Nu, Ny, who);
+    const Eigen::MatrixXd ud = u.template cast<double>(), yd = y.template cast<double>();
+    const Eigen::VectorXd su = channel_rms(ud, who, "input"), sy = channel_rms(yd, who, "output");
+    const Eigen::MatrixXd us = ud * su.cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd ys = yd * sy.cwiseInverse().asDiagonal();
+
+    const projection p = weighted_projection(us, ys, i, method, opt.rcond);
+    const Eigen::VectorXd& s = p.singular_values;
+    if (!(s(Nx - 1) > 1e-13 * s(0)))
+        throw std::domain_error(std::string(who) + ": the data support fewer than " + std::to_string(Nx) +
+                                " states (singular value " + std::to_string(Nx) +
+                                " is zero); the input is not exciting enough or the order is too high");
+    const Eigen::MatrixXd gamma = p.left.leftCols(Nx) * s.head(Nx).cwiseSqrt().asDiagonal();
+    const Eigen::Index rows = Ny * (i - 1);
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> shift(gamma.topRows(rows));
+    const matrix<double, Nx, Nx> a = shift.solve(gamma.bottomRows(rows));
+    const matrix<double, Ny, Nx> cs = gamma.topRows(Ny);
+    const auto e = estimate_bd_x0<Nx, Nu, Ny>(a, cs, us, ys, opt.feedthrough, opt.estimate_x0);
+
+    subspace_result<Nx, Nu, Ny> r;
+    r.model.A = a;
+    r.model.C = sy.asDiagonal() * cs;
+    r.model.B = e.B * su.cwiseInverse().asDiagonal();
+    r.model.D = sy.asDiagonal() * e.D * su.cwiseInverse().asDiagonal();
+    r.model.dt = opt.dt;
+    r.x0 = e.x0;
+    r.singular_values = s;
+    r.block_rows = i;
+    return r;
+}
+
+}  // namespace detail
+
+// Singular values of the weighted projection for order selection, before an
+// order is chosen (block_rows = 0 takes min(15, the cap)).
+template <class DU, class DY>
+[[nodiscard]] Eigen::VectorXd subspace_singular_values(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y,
+                                                       subspace_options opt = {},
+                                                       subspace_method method = subspace_method::n4sid) {
+    detail::check_io(u, y, 2, "subspace_singular_values");
+    const int cap = detail::max_block_rows(u.rows(), u.cols(), y.cols());
+    if (opt.block_rows == 0) opt.block_rows = std::min(15, cap);
+    const int i = detail::choose_block_rows(opt.block_rows, 0, u.rows(), u.cols(), y.cols(), "subspace_singular_values");
+    const Eigen::MatrixXd ud = u.template cast<double>(), yd = y.template cast<double>();
+    const Eigen::MatrixXd us = ud * detail::channel_rms(ud, "subspace_singular_values", "input").cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd ys = yd * detail::channel_rms(yd, "subspace_singular_values", "output").cwiseInverse().asDiagonal();
+    return detail::weighted_projection(us, ys, i, method, opt.rcond).singular_values;
+}
+
+}  // namespace sloop
