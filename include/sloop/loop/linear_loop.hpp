@@ -1,0 +1,183 @@
+#pragma once
+// The exact continuous-time closed loop of an all-linear loop (linear plant,
+// linear drive, pid): d/dt xi = A xi + B r with the error, output and command
+// as outputs, plus the state jump an ideal derivative on the error makes at
+// each reference discontinuity (meaning 1 of a loop in architecture.md).
+
+#include <sloop/control/pid.hpp>
+#include <sloop/loop/closed_loop.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+
+namespace sloop {
+
+// Which controller states the model carries. The loop's own model carries
+// only the states its gains need; analysis that varies a gain away from zero
+// forces the state back in so that the structure does not change under it.
+struct linear_structure {
+    bool force_integrator = false;
+    bool force_filter = false;
+};
+
+// Fixed maximum size N (plant states + integrator + derivative filter) and
+// the active size n: states [0, n) are live, the rest are zero.
+template <int N>
+struct linear_loop_model {
+    static constexpr int max_states = N;
+    int n = 0;
+    int plant_states = 0;
+    int integrator_index = -1;  // -1 when absent
+    int filter_index = -1;
+    matrix<double, N, N> A = matrix<double, N, N>::Zero();
+    vector<double, N> B = vector<double, N>::Zero();  // from the reference
+    // error = ce xi + de r, output y = cy xi + dy r, command u = cu xi + du r
+    matrix<double, 1, N> ce = matrix<double, 1, N>::Zero();
+    matrix<double, 1, N> cy = matrix<double, 1, N>::Zero();
+    matrix<double, 1, N> cu = matrix<double, 1, N>::Zero();
+    double de = 0.0, dy = 0.0, du = 0.0;
+    // xi jumps by jump * (r+ - r-) at a reference discontinuity: the impulse
+    // an ideal derivative on the error puts into the plant, integrated exactly.
+    vector<double, N> jump = vector<double, N>::Zero();
+    bool ideal_derivative = false;
+};
+
+template <class L>
+concept LinearPidLoop = ClosedLoop<L> && LinearPlant<typename L::plant_type> &&
+                        std::is_same_v<typename L::controller_type, pid<double>>;
+
+template <class L>
+inline constexpr int linear_loop_size = L::plant_type::states + 2;
+
+namespace detail {
+
+template <class L>
+void check_linear_loop() {
+    static_assert(ClosedLoop<L>, "linear loop analysis takes a closed_loop(...) value");
+    static_assert(LinearPlant<typename L::plant_type>,
+                  "linear loop analysis needs a linear plant (one exposing A, B, C, D); a nonlinear "
+                  "plant has no exact closed-loop state-space model");
+    static_assert(LinearStaticBlock<typename L::drive_type>,
+                  "linear loop analysis needs a linear drive (a gain or identity with linear_map()); a "
+                  "saturation is not linear -- analyse the loop with its gain alone (small-signal) by "
+                  "passing closed_loop(r, c, gain<double>{T}, plant) explicitly");
+    static_assert(std::is_same_v<typename L::controller_type, pid<double>>,
+                  "linear loop analysis is implemented for a pid<double> controller");
+    static_assert(std::is_same_v<scalar_t<typename L::plant_type>, double>,
+                  "linear loop analysis runs in double: cast the plant to double first");
+}
+
+inline void check_pid(const pid<double>& c) {
+    if (!std::isfinite(c.kp) || !std::isfinite(c.ki) || !std::isfinite(c.kd) || !std::isfinite(c.tf))
+        throw std::invalid_argument("linear loop: the pid gains must be finite");
+    if (c.tf < 0.0) throw std::invalid_argument("linear loop: the derivative filter time tf must be >= 0");
+}
+
+}  // namespace detail
+
+// The plant input per unit controller command (B G) and the feedthrough D G.
+template <class L>
+[[nodiscard]] auto loop_plant_input(const L& loop) {
+    detail::check_linear_loop<L>();
+    using P = typename L::plant_type;
+    const matrix<double, P::inputs, 1> g = loop.drive.linear_map().template cast<double>();
+    const vector<double, P::states> b = loop.plant.B * g;
+    const double d = (loop.plant.D * g)(0, 0);
+    if (!all_finite(loop.plant.A) || !all_finite(b) || !all_finite(loop.plant.C) || !std::isfinite(d))
+        throw std::invalid_argument("linear loop: the plant or drive has a non-finite entry");
+    struct result {
+        vector<double, P::states> b;
+        double d;
+    };
+    return result{b, d};
+}
+
+// The exact closed loop. Throws std::domain_error when the loop is not
+// well-posed (1 + T kd C B == 0 with an ideal derivative, 1 + K D == 0 with
+// a direct feedthrough) or when an ideal derivative meets a plant with
+// feedthrough (the command would contain the derivative of itself).
+template <class L>
+[[nodiscard]] linear_loop_model<linear_loop_size<L>> linear_closed_loop(const L& loop, linear_structure st = {}) {
+    detail::check_linear_loop<L>();
+    constexpr int Nx = L::plant_type::states;
+    constexpr int N = Nx + 2;
+    const pid<double>& c = loop.controller;
+    detail::check_pid(c);
+    const auto [b, d] = loop_plant_input(loop);
+    const auto& A = loop.plant.A;
+    const matrix<double, 1, Nx> C = loop.plant.C;
+
+    linear_loop_model<N> m;
+    m.plant_states = Nx;
+    int n = Nx;
+    if (c.ki != 0.0 || st.force_integrator) m.integrator_index = n++;
+    const bool has_d = c.kd != 0.0 || st.force_filter;
+    if (has_d && c.tf > 0.0) m.filter_index = n++;
+    m.n = n;
+    m.ideal_derivative = c.kd != 0.0 && c.tf == 0.0;
+    const bool on_error = c.derivative == derivative_on::error;
+
+    // Command u = ku xi + lu r, found by solving the algebraic loop through
+    // the plant's feedthrough (or, for an ideal derivative, through C B).
+    matrix<double, 1, N> ku = matrix<double, 1, N>::Zero();
+    double lu = 0.0;
+    const int zi = m.integrator_index, wi = m.filter_index;
+    if (m.ideal_derivative) {
+        if (d != 0.0)
+            throw std::domain_error(
+                "linear loop: an ideal derivative (tf == 0) with a plant feedthrough D != 0 is improper; "
+                "give the derivative a filter (tf > 0)");
+        const double cb = (C * b)(0, 0);
+        const double den = 1.0 + c.kd * cb;
+        if (!(std::abs(den) > 1e-12 * (1.0 + std::abs(c.kd * cb))))
+            throw std::domain_error("linear loop: ideal derivative is not well-posed (1 + T kd C B == 0)");
+        // u = kp e + ki z + kd d/dt(din), d/dt din = -C (A x + b u) between jumps
+        ku.template head<Nx>() = -(c.kp * C + c.kd * C * A) / den;
+        if (zi >= 0) ku(zi) = c.ki / den;
+        lu = c.kp / den;
+        if (on_error) m.jump.template head<Nx>() = b * (c.kd / den);
+    } else {
+        // u = ke e + km (-y) + ki z + cw w, e = r - y, y = C x + d u
+        const bool filt = wi >= 0;
+        const double kdf = filt ? c.kd / c.tf : 0.0;
+        const double ke = c.kp + (on_error ? kdf : 0.0);
+        const double km = on_error ? 0.0 : kdf;
+        const double den = 1.0 + (ke + km) * d;
+        if (!(std::abs(den) > 1e-12 * (1.0 + std::abs((ke + km) * d))))
+            throw std::domain_error("linear loop: the algebraic loop through the plant feedthrough is "
+                                    "not well-posed (1 + K D == 0)");
+        ku.template head<Nx>() = -(ke + km) * C / den;
+        if (zi >= 0) ku(zi) = c.ki / den;
+        if (filt) ku(wi) = -kdf / den;
+        lu = ke / den;
+    }
+    m.cu = ku;
+    m.du = lu;
+    m.cy.template head<Nx>() = C;
+    m.cy += d * ku;
+    m.dy = d * lu;
+    m.ce = -m.cy;
+    m.de = 1.0 - m.dy;
+
+    m.A.template topLeftCorner<Nx, N>() = b * ku;
+    m.A.template topLeftCorner<Nx, Nx>() += A;
+    m.B.template head<Nx>() = b * lu;
+    if (zi >= 0) {
+        m.A.row(zi) = m.ce;
+        m.B(zi) = m.de;
+    }
+    if (wi >= 0) {
+        // tf w' = din - w, din = e or -y
+        const matrix<double, 1, N> din = on_error ? m.ce : matrix<double, 1, N>(-m.cy);
+        const double dr = on_error ? m.de : -m.dy;
+        m.A.row(wi) = din / c.tf;
+        m.A(wi, wi) -= 1.0 / c.tf;
+        m.B(wi) = dr / c.tf;
+    }
+    if (!all_finite(m.A) || !all_finite(m.B))
+        throw std::domain_error("linear loop: the closed-loop model is not finite (gains too large?)");
+    return m;
+}
+
+}  // namespace sloop

@@ -1,0 +1,162 @@
+// exact_ise on the paper's stiff loops against an independent MPFR
+// computation: the closed loop assembled here from the raw numbers, the
+// Lyapunov equation solved by a Kronecker system at 256 bits and the finite
+// horizon from P - exp(A'T) P exp(AT) with a Taylor matrix exponential.
+#include <catch2/catch.hpp>
+
+#include <sloop/cost/exact_ise.hpp>
+#include <sloop/loop/closed_loop.hpp>
+
+#include <mpreal.h>
+#include <unsupported/Eigen/MPRealSupport>
+#include <Eigen/LU>
+
+#include "paper_loop.hpp"
+
+namespace {
+
+using mp = mpfr::mpreal;
+using mmat = Eigen::Matrix<mp, Eigen::Dynamic, Eigen::Dynamic>;
+using mvec = Eigen::Matrix<mp, Eigen::Dynamic, 1>;
+
+struct mp_loop {
+    mmat a;
+    mvec b;   // from r
+    mvec x0;  // state just after the step at t = 0 (unit reference)
+    mmat c;   // error row: e = c xi + r
+};
+
+// Paper plant, converter, PID with derivative on the error; tf == 0 gives the
+// ideal derivative (3 states, state jump at the step), tf > 0 the filter.
+mp_loop build(double kp_, double ki_, double kd_, double tf_) {
+    const mp T = sloop_test::converter, kp = kp_, ki = ki_, kd = kd_, tf = tf_;
+    const mp a21 = mp(-1.9512e7), a22 = mp(-57018), b1 = mp(0.00591) * T, b2 = mp(-333.55) * T;
+    mp_loop L;
+    if (tf_ == 0.0) {
+        // u (1 + kd b1) = kp e + ki z - kd (x2) ,  e = r - x1, d/dt x1 = x2 + b1 u
+        const mp g = 1 / (1 + kd * b1);
+        mmat ku(1, 3);
+        ku << -(kp)*g, -kd * g, ki * g;
+        const mp lu = kp * g;
+        L.a = mmat::Zero(3, 3);
+        L.b = mvec::Zero(3);
+        L.a(0, 1) = 1;
+        L.a(1, 0) = a21;
+        L.a(1, 1) = a22;
+        for (int j = 0; j < 3; ++j) {
+            L.a(0, j) += b1 * ku(0, j);
+            L.a(1, j) += b2 * ku(0, j);
+        }
+        L.b(0) = b1 * lu;
+        L.b(1) = b2 * lu;
+        L.a(2, 0) = -1;
+        L.b(2) = 1;
+        L.x0 = mvec::Zero(3);
+        L.x0(0) = b1 * kd * g;
+        L.x0(1) = b2 * kd * g;
+        L.c = mmat::Zero(1, 3);
+        L.c(0, 0) = -1;
+    } else {
+        // u = (kp + kd/tf) e + ki z - (kd/tf) w, tf w' = e - w
+        const mp k = kp + kd / tf;
+        L.a = mmat::Zero(4, 4);
+        L.b = mvec::Zero(4);
+        L.a(0, 1) = 1;
+        L.a(1, 0) = a21;
+        L.a(1, 1) = a22;
+        const mp ku[4] = {-k, 0, ki, -kd / tf};
+        for (int j = 0; j < 4; ++j) {
+            L.a(0, j) += b1 * ku[j];
+            L.a(1, j) += b2 * ku[j];
+        }
+        L.b(0) = b1 * k;
+        L.b(1) = b2 * k;
+        L.a(2, 0) = -1;
+        L.b(2) = 1;
+        L.a(3, 0) = -1 / tf;
+        L.a(3, 3) = -1 / tf;
+        L.b(3) = 1 / tf;
+        L.x0 = mvec::Zero(4);
+        L.c = mmat::Zero(1, 4);
+        L.c(0, 0) = -1;
+    }
+    return L;
+}
+
+mmat lyap(const mmat& a, const mmat& q) {  // a' P + P a + q = 0
+    const int n = static_cast<int>(a.rows());
+    mmat k = mmat::Zero(n * n, n * n);
+    const mmat id = mmat::Identity(n, n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int p = 0; p < n; ++p)
+                for (int s = 0; s < n; ++s)
+                    k(i * n + p, j * n + s) = a(j, i) * id(p, s) + id(i, j) * a(s, p);
+    mvec rhs(n * n);
+    for (int i = 0; i < n; ++i)
+        for (int p = 0; p < n; ++p) rhs(i * n + p) = -q(i, p);
+    const mvec v = k.fullPivLu().solve(rhs);
+    mmat P(n, n);
+    for (int i = 0; i < n; ++i)
+        for (int p = 0; p < n; ++p) P(i, p) = v(i * n + p);
+    return P;
+}
+
+mmat expm_mp(const mmat& a) {
+    mp nrm = 0;
+    for (int j = 0; j < a.cols(); ++j) nrm = mpfr::max(nrm, a.col(j).cwiseAbs().sum());
+    int s = 0;
+    while (nrm > mp("1e-3")) {
+        nrm /= 2;
+        ++s;
+    }
+    const mmat x = a / mpfr::pow(mp(2), s);
+    mmat e = mmat::Identity(a.rows(), a.cols()), term = e;
+    for (int k = 1; k < 40; ++k) {
+        term = (term * x / mp(k)).eval();
+        e += term;
+    }
+    for (int i = 0; i < s; ++i) e = (e * e).eval();
+    return e;
+}
+
+// ISE of the unit step over [0, T) (T < 0: infinite), scaled by amp^2.
+double reference_ise(double kp, double ki, double kd, double tf, double amp, double T) {
+    const mp_loop L = build(kp, ki, kd, tf);
+    const mvec xss = -L.a.fullPivLu().solve(L.b);
+    const mvec d0 = L.x0 - xss;
+    const mmat P = lyap(L.a, L.c.transpose() * L.c);
+    mp j = (d0.transpose() * P * d0)(0, 0);
+    if (T > 0) {
+        const mvec dT = expm_mp(L.a * mp(T)) * d0;
+        j -= (dT.transpose() * P * dT)(0, 0);
+    }
+    return (j * mp(amp) * mp(amp)).toDouble();
+}
+
+}  // namespace
+
+TEST_CASE("exact_ise of the paper's stiff loops matches a 256-bit computation", "[exact_ise][mpfr]") {
+    mpfr::mpreal::set_default_prec(256);
+    using namespace sloop;
+    struct gains {
+        double kp, ki, kd, tf;
+    };
+    const gains cases[] = {{10.3147, 6.0e3, 2.4951, 0.0}, {10.3147, 6.0e3, 2.4951, 1e-5}, {2, 8, 5, 0.0},
+                           {2, 8, 5, 1e-5},           {10.3147, 6.0e3, 2.4951, 1e-7}};
+    for (const auto& g : cases) {
+        step<double> s;
+        s.amplitude = 1.5e-6;
+        const auto loop = closed_loop(s, sloop_test::make_pid(g.kp, g.ki, g.kd, g.tf), gain<double>{sloop_test::converter},
+                                      sloop_test::paper_plant());
+        for (double T : {-1.0, 0.02, 1e-3}) {
+            const double want = reference_ise(g.kp, g.ki, g.kd, g.tf, 1.5e-6, T);
+            const double got = T < 0 ? exact_ise(loop) : exact_ise(loop, T);
+            const double rel = std::abs(got - want) / want;
+            INFO("gains " << g.kp << ' ' << g.ki << ' ' << g.kd << " tf " << g.tf << " T " << T << " got " << got
+                          << " want " << want << " rel " << rel);
+            WARN("stiff-case relative error " << rel << " (kd " << g.kd << ", tf " << g.tf << ", T " << T << ")");
+            CHECK(rel < (g.tf == 1e-7 ? 1e-8 : 1e-9));  // tf 1e-7: poles 12 decades apart
+        }
+    }
+}
