@@ -50,7 +50,10 @@ private:
     struct inner_objective {
         const F& f;
         const box<N>& b;
+        // Offered on dual numbers only when f itself is: otherwise the
+        // wrapper would claim a differentiability that f lacks.
         template <class S>
+            requires(std::same_as<S, double> || AutoDifferentiableObjective<F, N>)
         auto operator()(const vector<S, N>& u) const {
             if constexpr (Transformed)
                 return f(b.template to_external<S>(u));

@@ -22,11 +22,14 @@ concept Objective = std::invocable<const F&, const vector<double, N>&> &&
                     std::convertible_to<std::invoke_result_t<const F&, const vector<double, N>&>, double>;
 
 // Written generically over its scalar, so that running it on dual numbers
-// gives the exact gradient (the kernel's blocks are all scalar-generic).
+// gives the exact gradient (the kernel's blocks are all scalar-generic). The
+// result must BE a dual: a function of a plain Eigen vector also "accepts"
+// dual vectors through Eigen's converting constructor, and returns a double.
 template <class F, int N>
 concept AutoDifferentiableObjective =
     Objective<F, N> && std::invocable<const F&, const vector<dual<double, N>, N>&> &&
-    std::convertible_to<std::invoke_result_t<const F&, const vector<dual<double, N>, N>&>, dual<double, N>>;
+    std::same_as<std::remove_cvref_t<std::invoke_result_t<const F&, const vector<dual<double, N>, N>&>>,
+                 dual<double, N>>;
 
 // Supplies its own gradient beside its value.
 template <class F, int N>

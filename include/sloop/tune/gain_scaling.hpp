@@ -1,0 +1,77 @@
+#pragma once
+// The scaled space tune searches in: PID gains span four decades (the
+// paper's kp ~ 10, ki ~ 6e3, kd ~ 2.5), so each gain is mapped to an O(1)
+// coordinate -- affine onto [0, 1], or log10 when its bounds are positive
+// and wide -- and the policy never sees the user's units.
+
+#include <sloop/core/types.hpp>
+#include <sloop/optim/bounds.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace sloop {
+
+enum class gain_scaling {
+    automatic,    // log10 where 0 < lower and upper >= 100 lower, affine elsewhere
+    affine,       // (g - lower) / (upper - lower)
+    logarithmic,  // log10(g); needs lower > 0
+};
+
+template <int N>
+struct gain_map {
+    vector<double, N> lower;
+    vector<double, N> upper;
+    Eigen::Matrix<bool, N, 1> logarithmic;
+
+    gain_map(const vector<double, N>& lo, const vector<double, N>& hi, gain_scaling s) : lower(lo), upper(hi) {
+        for (int i = 0; i < N; ++i) {
+            if (!std::isfinite(lo(i)) || !std::isfinite(hi(i)))
+                throw std::invalid_argument("tune: gain bounds must be finite");
+            if (!(lo(i) <= hi(i))) throw std::invalid_argument("tune: a lower gain bound exceeds its upper bound");
+            if (s == gain_scaling::logarithmic && !(lo(i) > 0.0))
+                throw std::invalid_argument("tune: logarithmic gain scaling needs positive lower bounds");
+            logarithmic(i) = s == gain_scaling::logarithmic ||
+                             (s == gain_scaling::automatic && lo(i) > 0.0 && hi(i) >= 100.0 * lo(i));
+        }
+    }
+
+    // Bounds of the scaled coordinates.
+    [[nodiscard]] box<N> scaled_box() const {
+        box<N> b;
+        for (int i = 0; i < N; ++i) {
+            b.lower(i) = logarithmic(i) ? std::log10(lower(i)) : 0.0;
+            b.upper(i) = logarithmic(i) ? std::log10(upper(i)) : (upper(i) > lower(i) ? 1.0 : 0.0);
+        }
+        return b;
+    }
+
+    [[nodiscard]] vector<double, N> to_scaled(const vector<double, N>& g0) const {
+        const vector<double, N> g = g0.cwiseMax(lower).cwiseMin(upper);
+        vector<double, N> z;
+        for (int i = 0; i < N; ++i) {
+            if (logarithmic(i))
+                z(i) = std::log10(g(i));
+            else
+                z(i) = upper(i) > lower(i) ? (g(i) - lower(i)) / (upper(i) - lower(i)) : 0.0;
+        }
+        return z;
+    }
+
+    // Generic over the scalar: a dual z carries d(gain)/dz to the kernel.
+    template <class S>
+    [[nodiscard]] vector<S, N> to_gains(const vector<S, N>& z) const {
+        using std::exp;
+        vector<S, N> g;
+        for (int i = 0; i < N; ++i) {
+            if (logarithmic(i))
+                g(i) = exp(z(i) * std::numbers::ln10);
+            else
+                g(i) = lower(i) + z(i) * (upper(i) - lower(i));
+        }
+        return g;
+    }
+};
+
+}  // namespace sloop
