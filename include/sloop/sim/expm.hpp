@@ -61,8 +61,23 @@ S norm1(const matrix<S, N, N>& m) {
     return m.cwiseAbs().colwise().sum().maxCoeff();
 }
 
+// The Pade ratio r = (v - u)^-1 (v + u) and its difference from I,
+// (v - u)^-1 (2 u), both from one factorization: the difference keeps
+// entries near 1 exact, the ratio keeps entries near 0 exact.
+template <class S, int N>
+struct pade_result {
+    matrix<S, N, N> ratio;
+    matrix<S, N, N> minus_identity;
+};
+
+template <class S, int N>
+pade_result<S, N> pade_solve(const matrix<S, N, N>& u, const matrix<S, N, N>& v) {
+    const Eigen::PartialPivLU<matrix<S, N, N>> lu(v - u);
+    return {lu.solve(v + u), lu.solve(S(2) * u)};
+}
+
 template <class S, int N, std::size_t K>
-matrix<S, N, N> pade_low(const matrix<S, N, N>& a, const std::array<double, K>& b) {
+pade_result<S, N> pade_low(const matrix<S, N, N>& a, const std::array<double, K>& b) {
     using M = matrix<S, N, N>;
     const M id = M::Identity();
     const M a2 = a * a;
@@ -75,11 +90,11 @@ matrix<S, N, N> pade_low(const matrix<S, N, N>& a, const std::array<double, K>& 
         power = power * a2;
     }
     const M u = a * u_even;
-    return (v - u).partialPivLu().solve(v + u);
+    return pade_solve<S, N>(u, v);
 }
 
 template <class S, int N>
-matrix<S, N, N> pade13(const matrix<S, N, N>& a) {
+pade_result<S, N> pade13(const matrix<S, N, N>& a) {
     using M = matrix<S, N, N>;
     constexpr std::array<double, 14> b{64764752532480000.0, 32382376266240000.0, 7771770303897600.0,
                                        1187353796428800.0,  129060195264000.0,   10559470521600.0,
@@ -94,7 +109,7 @@ matrix<S, N, N> pade13(const matrix<S, N, N>& a) {
                      S(b[3]) * a2 + S(b[1]) * id);
     const M v = a6 * (S(b[12]) * a6 + S(b[10]) * a4 + S(b[8]) * a2) + S(b[6]) * a6 + S(b[4]) * a4 +
                 S(b[2]) * a2 + S(b[0]) * id;
-    return (v - u).partialPivLu().solve(v + u);
+    return pade_solve<S, N>(u, v);
 }
 
 }  // namespace detail
@@ -115,24 +130,36 @@ template <class Derived>
         if (!all_finite(a)) throw std::domain_error("expm: the matrix has a non-finite entry");
         const vector<double, N> d = detail::balance_in_place<double, N>(a);
         const double nrm = detail::norm1<double, N>(a);
-        M e;
+        detail::pade_result<double, N> p;
+        int s = 0;
         if (nrm <= 1.495585217958292e-2) {
-            e = detail::pade_low<double, N>(a, std::array<double, 4>{120, 60, 12, 1});
+            p = detail::pade_low<double, N>(a, std::array<double, 4>{120, 60, 12, 1});
         } else if (nrm <= 2.539398330063230e-1) {
-            e = detail::pade_low<double, N>(a, std::array<double, 6>{30240, 15120, 3360, 420, 30, 1});
+            p = detail::pade_low<double, N>(a, std::array<double, 6>{30240, 15120, 3360, 420, 30, 1});
         } else if (nrm <= 9.504178996162932e-1) {
-            e = detail::pade_low<double, N>(
+            p = detail::pade_low<double, N>(
                 a, std::array<double, 8>{17297280, 8648640, 1995840, 277200, 25200, 1512, 56, 1});
         } else if (nrm <= 2.097847961257068) {
-            e = detail::pade_low<double, N>(a, std::array<double, 10>{17643225600.0, 8821612800.0,
+            p = detail::pade_low<double, N>(a, std::array<double, 10>{17643225600.0, 8821612800.0,
                                                                       2075673600.0, 302702400.0, 30270240.0,
                                                                       2162160.0, 110880.0, 3960.0, 90.0, 1.0});
         } else {
-            const int s = std::max(0, static_cast<int>(std::ceil(std::log2(nrm / 5.371920351148152))));
-            const M scaled = a * std::ldexp(1.0, -s);
-            e = detail::pade13<double, N>(scaled);
-            for (int i = 0; i < s; ++i) e = (e * e).eval();
+            s = std::max(0, static_cast<int>(std::ceil(std::log2(nrm / 5.371920351148152))));
+            p = detail::pade13<double, N>(M(a * std::ldexp(1.0, -s)));
         }
+        // Square both forms: (I + f)^2 = I + (2 f + f^2) keeps the relative
+        // accuracy of slow modes that round to 1 after scaling (plain
+        // squaring loses 2^s ulps there); plain squaring keeps diagonal
+        // entries that decayed towards 0, where 1 + f would cancel.
+        M f = p.minus_identity;
+        M plain = p.ratio;
+        for (int i = 0; i < s; ++i) {
+            f = (2.0 * f + f * f).eval();
+            plain = (plain * plain).eval();
+        }
+        M e = f + M::Identity();
+        for (int i = 0; i < N; ++i)
+            if (std::abs(plain(i, i)) < 0.5) e(i, i) = plain(i, i);
         // undo the balancing: a = D^-1 A D, so exp(A) = D exp(a) D^-1
         for (int i = 0; i < N; ++i)
             for (int j = 0; j < N; ++j) e(i, j) *= d(i) / d(j);

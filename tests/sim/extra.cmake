@@ -1,0 +1,1 @@
+target_link_libraries(sloop_sim_tests PRIVATE mpfr gmp)
