@@ -32,7 +32,8 @@ struct hysteresis_cascade {
 
     [[nodiscard]] state_type initial_state() const {
         state_type s;
-        s << first.initial_state(), second.initial_state();
+        s.template head<A::states>() = first.initial_state();
+        s.template tail<B::states>() = second.initial_state();
         return s;
     }
     S update(state_type& s, S v) const {
@@ -42,7 +43,8 @@ struct hysteresis_cascade {
         if (w < lower) w = lower;
         if (w > upper) w = upper;
         const S y = second.update(sb, w);
-        s << sa, sb;
+        s.template head<A::states>() = sa;
+        s.template tail<B::states>() = sb;
         return y;
     }
     template <class T>
@@ -66,8 +68,8 @@ struct hammerstein_stepper {
     S D;
 
     [[nodiscard]] state_type initial_state() const {
-        state_type x;
-        x << vector<S, Nx>::Zero(), hysteresis.initial_state();
+        state_type x = state_type::Zero();
+        x.template tail<H::states>() = hysteresis.initial_state();
         return x;
     }
     [[nodiscard]] vector<S, 1> output(const state_type& x, const vector<S, 1>& u) const {
@@ -78,8 +80,11 @@ struct hammerstein_stepper {
     void advance(state_type& x, const vector<S, 1>& u) const {
         typename H::state_type m = x.template tail<H::states>();
         const S w = hysteresis.update(m, u(0));
+        // Segment assignments, not a comma initializer: with Nx = 1 GCC warns
+        // about a packet load on the one-element temporary.
         const vector<S, Nx> xl = A * x.template head<Nx>() + B * w;
-        x << xl, m;
+        x.template head<Nx>() = xl;
+        x.template tail<H::states>() = m;
     }
 };
 
@@ -97,7 +102,8 @@ struct hammerstein_plant {
 
     [[nodiscard]] state_type initial_state() const {
         state_type x;
-        x << linear.initial_state(), hysteresis.initial_state();
+        x.template head<Nx>() = linear.initial_state();
+        x.template tail<H::states>() = hysteresis.initial_state();
         return x;
     }
     // For an integrator: the memory is frozen between samples (it changes
@@ -105,8 +111,8 @@ struct hammerstein_plant {
     [[nodiscard]] state_type derivative(const state_type& x, const vector<S, 1>& u) const {
         const typename H::state_type m = x.template tail<H::states>();
         const vector<S, 1> w = vector<S, 1>::Constant(peek(hysteresis, m, u(0)));
-        state_type d;
-        d << linear.derivative(x.template head<Nx>(), w), H::state_type::Zero();
+        state_type d = state_type::Zero();
+        d.template head<Nx>() = linear.derivative(x.template head<Nx>(), w);
         return d;
     }
     [[nodiscard]] vector<S, 1> output(const state_type& x, const vector<S, 1>& u) const {
