@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <type_traits>
 
 namespace sloop {
 
@@ -70,6 +71,9 @@ struct gain_map {
             else
                 g(i) = lower(i) + z(i) * (upper(i) - lower(i));
         }
+        // Rounding may step a hair outside (0.1 + 1 * 19.9 > 20); the
+        // returned gains must lie inside the user's bounds exactly.
+        if constexpr (std::is_same_v<S, double>) g = g.cwiseMax(lower).cwiseMin(upper);
         return g;
     }
 };

@@ -1,0 +1,189 @@
+// tune on scenario B (sampled, saturated) and scenario A (continuous, exact
+// ISE): bounds respected, the start beaten, unstable candidates never
+// returned, user costs, constraints and policies plugged in.
+#include <sloop/blocks/state_space.hpp>
+#include <sloop/blocks/static_blocks.hpp>
+#include <sloop/control/pid.hpp>
+#include <sloop/cost/exact_ise.hpp>
+#include <sloop/cost/ise.hpp>
+#include <sloop/loop/closed_loop.hpp>
+#include <sloop/optim/bfgs.hpp>
+#include <sloop/optim/nelder_mead.hpp>
+#include <sloop/reference/references.hpp>
+#include <sloop/tune/tune.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace sloop;
+
+namespace {
+state_space<double, 2, 1, 1> paper_plant() {
+    state_space<double, 2, 1, 1> p;
+    p.A << 0, 1, -1.9512e7, -57018;
+    p.B << 0.00591, -333.55;
+    p.C << 1, 0;
+    return p;
+}
+pid<double> nominal(double tf) {
+    pid<double> c;
+    c.kp = 2;
+    c.ki = 8;
+    c.kd = 5;
+    c.tf = tf;
+    return c;
+}
+auto scenario_b() {
+    return closed_loop(pwm<double>{1.5e-6, 100.0, 0.5}, nominal(5e-5),
+                       series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0}), paper_plant());
+}
+const horizon<double> h_b{1e-5, 0.02};
+const Eigen::Vector3d lo_b(0, 0, 0), hi_b(20, 2e4, 1e-3);
+
+template <class R>
+void check_inside(const R& t, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    CHECK(t.controller.kp >= lo(0));
+    CHECK(t.controller.kp <= hi(0));
+    CHECK(t.controller.ki >= lo(1));
+    CHECK(t.controller.ki <= hi(1));
+    CHECK(t.controller.kd >= lo(2));
+    CHECK(t.controller.kd <= hi(2));
+}
+
+struct random_search {  // a user policy: 300 uniform samples in the box
+    template <class F, int N>
+    optimization_result<N> minimize(const F& f, const vector<double, N>& x0) const {
+        return minimize(f, x0, box<N>{x0.array() - 1.0, x0.array() + 1.0});
+    }
+    template <class F, int N>
+    optimization_result<N> minimize(const F& f, const vector<double, N>& x0, const box<N>& b) const {
+        std::mt19937 gen(3);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        optimization_result<N> r;
+        r.x = x0;
+        r.value = static_cast<double>(f(x0));
+        for (int k = 0; k < 300; ++k) {
+            vector<double, N> x;
+            for (int i = 0; i < N; ++i) x(i) = b.lower(i) + u(gen) * (b.upper(i) - b.lower(i));
+            const double v = static_cast<double>(f(x));
+            if (v < r.value) r.x = x, r.value = v;
+        }
+        r.evaluations = 301;
+        r.reason = stop_reason::max_evaluations;
+        return r;
+    }
+};
+}  // namespace
+
+TEST_CASE("scenario B: both policies beat the start inside the bounds", "[tune]") {
+    const auto loop = scenario_b();
+    const auto t1 = tune(loop, h_b, nelder_mead{}, lo_b, hi_b);
+    const auto t2 = tune(loop, h_b, bfgs{}, lo_b, hi_b);
+    for (const auto* t : {&t1, &t2}) {
+        check_inside(*t, lo_b, hi_b);
+        CHECK(std::isfinite(t->cost));
+        CHECK(t->cost < t->start_cost);
+        CHECK(t->seconds > 0.0);
+        CHECK(t->evaluations > 1);
+        // The reported cost is the kernel's cost of the returned controller.
+        CHECK(t->cost == Approx(ise(loop.with_controller(t->controller), h_b)).epsilon(1e-12));
+        // The start is the loop's gains clamped into the box: kd 5 -> 1e-3.
+        pid<double> start = loop.controller;
+        start.kd = 1e-3;
+        CHECK(t->start_cost == Approx(ise(loop.with_controller(start), h_b)).epsilon(1e-12));
+        // The parts of the controller tune does not vary are kept.
+        CHECK(t->controller.tf == loop.controller.tf);
+        CHECK(t->controller.windup == loop.controller.windup);
+    }
+    WARN("scenario B: nelder_mead " << t1.controller.kp << ", " << t1.controller.ki << ", " << t1.controller.kd
+                                    << " ISE " << t1.cost << " (" << t1.evaluations << " evaluations); bfgs "
+                                    << t2.controller.kp << ", " << t2.controller.ki << ", " << t2.controller.kd
+                                    << " ISE " << t2.cost << " (" << t2.evaluations << ")");
+    // A tenfold improvement over the start at least (the start cost is dominated
+    // by the slow integral action of ki = 8).
+    CHECK(t1.cost < 0.1 * t1.start_cost);
+    CHECK(t2.cost < 0.1 * t2.start_cost);
+}
+
+TEST_CASE("an unstable controller is never returned", "[tune][stability]") {
+    // Without the saturation the loop's ISE over 20 ms blows up for large gains:
+    // the upper bounds include gains whose sampled loop diverges.
+    const auto loop = closed_loop(pwm<double>{1.5e-6, 100.0, 0.5}, nominal(5e-5), gain<double>{6.173e6}, paper_plant())
+                          .with_controller([] {
+                              pid<double> c = nominal(5e-5);
+                              c.kd = 0.0;
+                              return c;
+                          }());
+    const Eigen::Vector3d hi(200, 2e5, 1e-2);
+    for (int which = 0; which < 2; ++which) {
+        const auto t = which == 0 ? tune(loop, h_b, nelder_mead{}, lo_b, hi) : tune(loop, h_b, bfgs{}, lo_b, hi);
+        check_inside(t, lo_b, hi);
+        REQUIRE(std::isfinite(t.cost));
+        // Independent check: run ten times longer; a stable loop keeps a bounded,
+        // periodic error, so the last 20 ms cost about what the first 20 ms cost.
+        const auto tuned = loop.with_controller(t.controller);
+        const double j10 = ise(tuned, horizon<double>{1e-5, 0.2});
+        const double j9 = ise(tuned, horizon<double>{1e-5, 0.18});
+        REQUIRE(std::isfinite(j10));
+        CHECK(j10 - j9 < 2.0 * t.cost);
+    }
+    // The corner of the box is divergent, which is what makes the test bite.
+    pid<double> corner = loop.controller;
+    corner.kp = 200;
+    corner.ki = 2e5;
+    corner.kd = 1e-2;
+    CHECK(std::isinf(ise(loop.with_controller(corner), horizon<double>{1e-5, 0.2})));
+}
+
+TEST_CASE("a user constraint (a stability test) restricts the search", "[tune]") {
+    const auto loop = scenario_b();
+    const auto at_most_5 = [](const auto& l) { return l.controller.kp <= 5.0; };
+    const auto t = tune(loop, h_b, nelder_mead{}, lo_b, hi_b, tune_options{}, at_most_5);
+    CHECK(t.controller.kp <= 5.0);
+    CHECK(t.cost < t.start_cost);
+    const auto never = [](const auto&) { return false; };
+    CHECK_THROWS_AS(tune(loop, h_b, nelder_mead{}, lo_b, hi_b, tune_options{}, never), std::domain_error);
+}
+
+TEST_CASE("a user policy and a user cost plug in", "[tune]") {
+    const auto loop = scenario_b();
+    const auto t = tune(loop, h_b, random_search{}, lo_b, hi_b);
+    check_inside(t, lo_b, hi_b);
+    CHECK(t.cost < t.start_cost);
+    // IAE instead of ISE, through the generic-cost overload.
+    const auto by_iae = [](const auto& l) { return iae(l, horizon<double>{1e-5, 0.02}); };
+    const auto a = tune(loop, by_iae, nelder_mead{}, lo_b, hi_b);
+    CHECK(a.cost == Approx(iae(loop.with_controller(a.controller), h_b)).epsilon(1e-12));
+    CHECK(a.cost < a.start_cost);
+}
+
+TEST_CASE("scenario A: exact ISE of the continuous loop as a value-only cost", "[tune][exact]") {
+    const auto loop = closed_loop(step<double>{1.5e-6}, nominal(0.0), gain<double>{6.173e6}, paper_plant());
+    const Eigen::Vector3d lo(0.1, 1.0, 0.1), hi(20, 1e4, 5);  // contain nominal and paper gains
+    const auto cost = value_only([](const auto& l) { return exact_ise(l, 0.02); });
+    const auto t = tune(loop, cost, nelder_mead{}, lo, hi);
+    check_inside(t, lo, hi);
+    CHECK(t.cost < t.start_cost);
+    CHECK(t.cost == Approx(exact_ise(loop.with_controller(t.controller), 0.02)).epsilon(1e-12));
+    // A gradient policy needs finite differences on a value-only cost, and says so.
+    CHECK_THROWS_AS(tune(loop, cost, bfgs{}, lo, hi), std::invalid_argument);
+    const auto f = tune(loop, cost, bfgs{.gradient = gradient_source::finite_differences}, lo, hi);
+    CHECK(f.cost < f.start_cost);
+}
+
+TEST_CASE("gains are searched in a scaled space", "[tune][scaling]") {
+    const gain_map<3> m(Eigen::Vector3d(0, 1, 1e-4), Eigen::Vector3d(20, 1e4, 2e-4), gain_scaling::automatic);
+    CHECK_FALSE(m.logarithmic(0));  // lower bound 0: affine
+    CHECK(m.logarithmic(1));        // four decades: log10
+    CHECK_FALSE(m.logarithmic(2));  // a factor 2: affine
+    const Eigen::Vector3d g(5, 100, 1.5e-4);
+    const Eigen::Vector3d z = m.to_scaled(g);
+    CHECK(z(0) == Approx(0.25));
+    CHECK(z(1) == Approx(2.0));
+    CHECK(z(2) == Approx(0.5));
+    CHECK((m.to_gains(z) - g).cwiseAbs().maxCoeff() < 1e-12 * 100);
+    CHECK_THROWS_AS(gain_map<3>(Eigen::Vector3d(0, 1, 1), Eigen::Vector3d(1, 2, 3), gain_scaling::logarithmic),
+                    std::invalid_argument);
+}
