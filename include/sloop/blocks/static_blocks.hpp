@@ -34,8 +34,10 @@ struct saturation {
     S lower = -std::numeric_limits<S>::infinity();
     S upper = std::numeric_limits<S>::infinity();
 
+    // Per-sample path: a plain clamp (input_limits() checks the limits once per run).
     [[nodiscard]] vector<S, 1> operator()(const vector<S, 1>& u) const {
-        return input_limits().clamp(u);
+        const S x = u(0);
+        return vector<S, 1>::Constant(value_of(x) < value_of(lower) ? lower : (value_of(x) > value_of(upper) ? upper : x));
     }
     [[nodiscard]] limits<S, 1> input_limits() const {
         if (!(value_of(lower) <= value_of(upper)))

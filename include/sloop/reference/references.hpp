@@ -53,9 +53,9 @@ struct pwm {
     [[nodiscard]] S value(S t) const {
         if (t < S(0)) return S(0);
         const S periods = t * frequency;
-        const auto k = static_cast<long long>(std::floor(periods));
-        const S phase = periods - S(k);
-        return phase < duty_of_period(k) ? offset + amplitude : offset;
+        const S whole = std::floor(periods);
+        const S d = duty_sequence.empty() ? duty : duty_of_period(static_cast<long long>(whole));
+        return periods - whole < d ? offset + amplitude : offset;
     }
 
     [[nodiscard]] S next_change(S t) const {

@@ -29,9 +29,15 @@ struct zoh_stepper {
     matrix<K, Nx, Nu> B;
     matrix<K, Ny, Nx> C;
     matrix<K, Ny, Nu> D;
+    // Most plants have no feedthrough; skipping D keeps the previous input
+    // off the sample-to-sample dependency chain.
+    bool feedthrough = true;
 
     [[nodiscard]] state_type initial_state() const { return state_type::Zero(); }
-    [[nodiscard]] vector<K, Ny> output(const state_type& x, const vector<K, Nu>& u) const { return C * x + D * u; }
+    [[nodiscard]] vector<K, Ny> output(const state_type& x, const vector<K, Nu>& u) const {
+        if (!feedthrough) return C * x;
+        return C * x + D * u;
+    }
     void advance(state_type& x, const vector<K, Nu>& u) const { x = A * x + B * u; }
 };
 
@@ -72,8 +78,9 @@ template <class K, Plant P>
         using S = scalar_t<P>;
         const state_space<S, P::states, P::inputs, P::outputs> ss{p.A, p.B, p.C, p.D};
         const auto d = zoh(ss, S(dt));
-        return zoh_stepper<K, P::states, P::inputs, P::outputs>{
-            d.A.template cast<K>(), d.B.template cast<K>(), d.C.template cast<K>(), d.D.template cast<K>()};
+        return zoh_stepper<K, P::states, P::inputs, P::outputs>{d.A.template cast<K>(), d.B.template cast<K>(),
+                                                                d.C.template cast<K>(), d.D.template cast<K>(),
+                                                                !d.D.isZero(0.0)};
     } else {
         static_assert(std::is_same_v<scalar_t<P>, K> || requires { p.template cast<K>(); },
                       "make_stepper: a nonlinear plant on another scalar must provide cast<K>()");

@@ -1,0 +1,70 @@
+#pragma once
+// The paper's actuator as the examples share it: Table 1 plant, the
+// volts-per-metre converter of Table 3 and the 0..180 V amplifier limit,
+// and Table 2's gains (Sung, Lee & Lee, piezo actuator PID control).
+
+#include <sloop/sloop.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace paper {
+
+inline constexpr double converter = 6.173e6;  // V/m, Table 3
+inline constexpr double v_min = 0.0, v_max = 180.0;
+
+inline sloop::state_space<double, 2, 1, 1> plant() {
+    sloop::state_space<double, 2, 1, 1> p;
+    p.A << 0, 1, -1.9512e7, -57018;
+    p.B << 0.00591, -333.55;
+    p.C << 1, 0;
+    p.D << 0;
+    return p;
+}
+
+inline auto drive() {
+    return sloop::series(sloop::gain<double>{converter}, sloop::saturation<double>{v_min, v_max});
+}
+
+struct gains {
+    const char* name;
+    double kp, ki, kd;
+};
+inline constexpr gains nominal{"nominal", 2.0, 8.0, 5.0};
+inline constexpr gains optimized{"paper-optimized", 10.3147, 6.0e3, 2.4951};
+
+inline sloop::pid<double> controller(const gains& g, double tf = 0.0) {
+    sloop::pid<double> c;
+    c.kp = g.kp;
+    c.ki = g.ki;
+    c.kd = g.kd;
+    c.tf = tf;
+    return c;
+}
+
+// 100 Hz, 1.5 um PWM (Fig. 12) and one whose duty changes every period (Fig. 13).
+inline sloop::pwm<double> pwm_reference() {
+    return sloop::pwm<double>{.amplitude = 1.5e-6, .frequency = 100.0, .duty = 0.5};
+}
+inline sloop::pwm<double> duty_cycle_reference() {
+    auto r = pwm_reference();
+    r.duty_sequence = {0.2, 0.35, 0.5, 0.65, 0.8};
+    return r;
+}
+
+// Runs a plotting script from examples/plots when python3 and matplotlib
+// are there; a plot is never required, so a missing tool is only reported.
+inline void plot(const std::string& script, const std::string& folder) {
+    const std::string path = std::string(SLOOP_SOURCE_DIR) + "/examples/plots/" + script;
+    if (!std::filesystem::exists(path)) {
+        std::printf("(plot skipped: %s not found)\n", path.c_str());
+        return;
+    }
+    const std::string cmd = "/usr/bin/python3 '" + path + "' '" + folder + "'";
+    if (std::system(cmd.c_str()) != 0)
+        std::printf("(plot skipped: '%s' failed; is python3-matplotlib installed?)\n", cmd.c_str());
+}
+
+}  // namespace paper
