@@ -133,3 +133,25 @@ TEST_CASE("response rejects bad input", "[sim][response]") {
     CHECK_THROWS_AS(response(bw, u, 1e-3), std::invalid_argument);
     CHECK_THROWS_AS(response(bw, Eigen::VectorXd::Zero(1), 1e-3), std::invalid_argument);
 }
+
+TEST_CASE("the issue's contract: default benchmark oscillator, band-limited response", "[hysteresis][contract]") {
+    const bouc_wen_oscillator<double> bw{};
+    CHECK(bw.mL == 2.0);
+    CHECK(bw.cL == 10.0);
+    CHECK(bw.kL == 5e4);
+    CHECK(bw.alpha == 5e4);
+    CHECK(bw.beta == 1e3);
+    CHECK(bw.gamma == 0.8);
+    CHECK(bw.delta == -1.1);
+    CHECK(bw.nu == 1.0);
+    // A slow periodic sine, 250 samples per period: band-limited and linear
+    // interpolation differ by O((2 pi / 250)^2 / 8) ~ 8e-5 of the input, so
+    // the responses agree to that order.
+    const int n = 1000;
+    Eigen::VectorXd u(n);
+    for (int k = 0; k < n; ++k) u(k) = 50.0 * std::sin(2.0 * M_PI * 4.0 * k / n);
+    const Eigen::VectorXd yb = response(bw, u, 1.0 / 750.0, {.hold = input_hold::band_limited});
+    const Eigen::VectorXd yf = response(bw, u, 1.0 / 750.0, {.hold = input_hold::first_order});
+    REQUIRE(yb.size() == n);
+    CHECK((yb - yf).cwiseAbs().maxCoeff() <= 1e-3 * yb.cwiseAbs().maxCoeff());
+}

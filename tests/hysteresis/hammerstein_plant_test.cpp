@@ -22,14 +22,30 @@
 namespace {
 std::atomic<long> allocations{0};
 }
-// Counts every heap allocation of the test program (one definition, global).
-void* operator new(std::size_t n) {
+// Counts every heap allocation of the test program: all the replaceable
+// non-aligned forms, so that every new pairs with the matching delete.
+namespace {
+void* counted(std::size_t n) {
     ++allocations;
-    if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+    return std::malloc(n == 0 ? 1 : n);
+}
+}  // namespace
+void* operator new(std::size_t n) {
+    if (void* p = counted(n)) return p;
     throw std::bad_alloc();
 }
+void* operator new[](std::size_t n) {
+    if (void* p = counted(n)) return p;
+    throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted(n); }
 void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using namespace sloop;
 
@@ -66,6 +82,8 @@ TEST_CASE("Hammerstein plant matches the closed-form first-order recursion", "[h
     }
     // expm by Pade is accurate to rounding for this 1x1 case.
     CHECK(worst <= 1e-13 * y.cwiseAbs().maxCoeff());
+    // Its memory changes only in its own stepper, so other holds are refused.
+    CHECK_THROWS_AS(response(plant, u, dt, {.hold = input_hold::first_order}), std::invalid_argument);
 }
 
 TEST_CASE("identity element: the Hammerstein loop is the linear loop", "[hysteresis][hammerstein]") {

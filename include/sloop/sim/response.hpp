@@ -95,6 +95,12 @@ template <Plant P>
         return y;
     }
 
+    // A self-sampling plant (a Hammerstein plant) keeps memory that only its
+    // own stepper updates: integrating its derivative would freeze it.
+    if constexpr (SelfSampling<P, double>) {
+        throw std::invalid_argument(
+            "response: this plant advances itself once per sample; only input_hold::zero_order applies to it");
+    }
     const Eigen::VectorXd fine = reconstruct_input(u, opt.hold, opt.substeps, opt.periods > 1);
     const Eigen::Index l = 2 * opt.substeps;
     const S h = S(dt / opt.substeps);
