@@ -119,10 +119,19 @@ struct hammerstein_plant {
         const typename H::state_type m = x.template tail<H::states>();
         return linear.output(x.template head<Nx>(), vector<S, 1>::Constant(peek(hysteresis, m, u(0))));
     }
-    // Exact between samples: ZOH of the linear part with H[u_k] held.
-    [[nodiscard]] hammerstein_stepper<H, Nx> sampled(double dt) const {
+    // Exact between samples: ZOH of the linear part with H[u_k] held. The
+    // discretization runs on the plant's scalar; K is the loop's scalar (a
+    // dual-number controller drives a double plant through a dual stepper).
+    template <class K = S>
+    [[nodiscard]] auto sampled(double dt) const {
         const auto d = zoh(linear, S(dt));
-        return {hysteresis, d.A, d.B, d.C, d.D(0, 0)};
+        if constexpr (std::is_same_v<K, S>) {
+            return hammerstein_stepper<H, Nx>{hysteresis, d.A, d.B, d.C, d.D(0, 0)};
+        } else {
+            using HK = decltype(hysteresis.template cast<K>());
+            return hammerstein_stepper<HK, Nx>{hysteresis.template cast<K>(), d.A.template cast<K>(),
+                                               d.B.template cast<K>(), d.C.template cast<K>(), K(d.D(0, 0))};
+        }
     }
     template <class T>
     [[nodiscard]] auto cast() const {
