@@ -44,3 +44,84 @@ TEST_CASE("noise-free SISO data are reproduced exactly", "[ident]") {
         CHECK(suggest_order(id.singular_values) == 4);
     }
 }
+
+TEST_CASE("noisy SISO data: poles, DC gain and Markov parameters within tolerance", "[ident]") {
+    const auto truth = siso4();
+    const Eigen::Index n = 4000;
+    const Eigen::VectorXd u = white(n, 1, 11);
+    const Eigen::VectorXd y0 = simulate_output(truth, truth.initial_state(), u);
+    const double sigma = 0.05 * std::sqrt(y0.squaredNorm() / static_cast<double>(n));  // SNR 26 dB
+    const Eigen::VectorXd y = y0 + white(n, 1, 12, sigma);
+    const double dc = dc_gain(truth)(0, 0);
+    for (auto method : {0, 1}) {
+        const auto id = method == 0 ? n4sid<4>(u, y, {.block_rows = 10}) : moesp<4>(u, y, {.block_rows = 10});
+        CAPTURE(method, max_pole_error<4>(id.model.A, truth.A), dc_gain(id.model)(0, 0), dc,
+                markov_error(id.model, truth, 20), fit_percent(id, u, y));
+        // White output noise at 5% RMS over 4000 samples: parameter errors scale
+        // like 0.05/sqrt(4000) ~ 1e-3 times a conditioning factor. Observed with
+        // this seed: MOESP poles 4e-3, Markov 2e-3, DC 2%; the unweighted N4SID
+        // projection keeps the part of the past correlated with the future
+        // input and is noisier (poles 1.8e-2, Markov 1.7e-2). Tolerances are
+        // about 3x the observed errors. The DC gain of this system is small
+        // (0.017 against Markov parameters near 1), so it is compared with the
+        // largest Markov parameter.
+        const bool mo = method == 1;
+        CHECK(max_pole_error<4>(id.model.A, truth.A) < (mo ? 0.015 : 0.05));
+        CHECK(std::abs(dc_gain(id.model)(0, 0) - dc) < (mo ? 0.002 : 0.1));
+        CHECK(markov_error(id.model, truth, 20) < (mo ? 0.01 : 0.05));
+        // the ideal fit is 100 (1 - 0.05) = 95: noise alone costs 5 points
+        CHECK(fit_percent(id, u, y) > 94.0);
+        CHECK(fit_percent(id, u, y0) > (mo ? 99.0 : 97.0));
+        if (mo) CHECK(suggest_order(id.singular_values, 8) == 4);
+    }
+}
+
+TEST_CASE("noisy MIMO data (2 inputs, 2 outputs, feedthrough) are recovered", "[ident][mimo]") {
+    const auto truth = mimo3();
+    const Eigen::Index n = 3000;
+    const Eigen::MatrixXd u = white(n, 2, 21);
+    vector<double, 3> x0(0.5, -1.0, 2.0);
+    const Eigen::MatrixXd y0 = simulate_output(truth, x0, u);
+    const Eigen::MatrixXd y = y0 + white(n, 2, 22, 0.02);
+    for (auto method : {0, 1}) {
+        const subspace_options o{.block_rows = 8, .feedthrough = true};
+        const auto id = method == 0 ? n4sid<3, 2, 2>(u, y, o) : moesp<3, 2, 2>(u, y, o);
+        const auto fit = fit_percent(id, u, y);
+        static_assert(std::is_same_v<decltype(fit), const vector<double, 2>>);
+        CAPTURE(method, max_pole_error<3>(id.model.A, truth.A), markov_error(id.model, truth, 15), fit.transpose());
+        // noise is ~1.5% of the output RMS: errors seen ~1e-3, tolerance tenfold
+        CHECK(max_pole_error<3>(id.model.A, truth.A) < 0.01);
+        CHECK(markov_error(id.model, truth, 15) < 0.01);
+        CHECK((dc_gain(id.model) - dc_gain(truth)).cwiseAbs().maxCoeff() < 0.02 * dc_gain(truth).cwiseAbs().maxCoeff());
+        CHECK(fit.minCoeff() > 97.0);
+        CHECK(suggest_order(id.singular_values, 6) == 3);
+        // the initial state is recovered in the model's own coordinates: compare its free response
+        CHECK((simulate_output(id.model, id.x0, Eigen::MatrixXd::Zero(30, 2)) -
+               simulate_output(truth, x0, Eigen::MatrixXd::Zero(30, 2))).cwiseAbs().maxCoeff() < 0.05);
+    }
+}
+
+TEST_CASE("the order helper on the singular values alone finds the true order", "[ident][order]") {
+    const auto truth = siso4();
+    const Eigen::VectorXd u = white(3000, 1, 31);
+    const Eigen::VectorXd y = Eigen::VectorXd(simulate_output(truth, truth.initial_state(), u)) + white(3000, 1, 32, 0.02);
+    const Eigen::VectorXd sv = subspace_singular_values(u, y);
+    CHECK(sv.size() == 15);
+    CHECK(suggest_order(sv, 10) == 4);
+    const Eigen::VectorXd exact = (Eigen::VectorXd(5) << 3, 2, 1, 0, 0).finished();
+    CHECK(suggest_order(exact) == 3);
+    CHECK_THROWS_AS(suggest_order(Eigen::VectorXd::Zero(4)), std::domain_error);
+}
+
+TEST_CASE("bad data are rejected with a clear message", "[ident][errors]") {
+    Eigen::VectorXd u = white(500, 1, 41), y = white(500, 1, 42);
+    CHECK_THROWS_WITH(n4sid<4>(u, Eigen::VectorXd(y.head(400))), Catch::Contains("samples"));
+    Eigen::VectorXd bad = y;
+    bad(17) = std::nan("");
+    CHECK_THROWS_WITH(n4sid<4>(u, bad), Catch::Contains("not finite"));
+    CHECK_THROWS_WITH(n4sid<4>(Eigen::VectorXd(u.head(20)), Eigen::VectorXd(y.head(20))), Catch::Contains("block rows"));
+    CHECK_THROWS_WITH(n4sid<4>(u, y, {.block_rows = 4}), Catch::Contains("smaller than the number of block rows"));
+    CHECK_THROWS_WITH(n4sid<4>(Eigen::VectorXd::Zero(500), y), Catch::Contains("identically zero"));
+    CHECK_THROWS_AS((n4sid<2, 2, 1>(Eigen::MatrixXd(u), Eigen::MatrixXd(y))), std::invalid_argument);
+    CHECK_THROWS_AS(make_id_data(u, y, -1.0), std::invalid_argument);
+}

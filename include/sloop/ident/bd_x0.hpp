@@ -47,17 +47,21 @@ template <int Nx, int Nu, int Ny, class DU, class DY>
     for (auto& z : forced) z.setZero();
     for (Eigen::Index k = 0; k < n; ++k) {
         auto rows = phi.middleRows(k * Ny, Ny);
-        if (estimate_x0) rows.leftCols(Nx) = C * free;
+        if (estimate_x0) rows.leftCols(Nx).noalias() = C.lazyProduct(free);
         for (int j = 0; j < Nu; ++j) {
             auto& z = forced[static_cast<std::size_t>(j)];
-            rows.middleCols(n_x0 + j * Nx, Nx) = C * z;
-            z = A * z;
+            rows.middleCols(n_x0 + j * Nx, Nx).noalias() = C.lazyProduct(z);
+            const matrix<double, Nx, Nx> next = A.lazyProduct(z);  // coefficient-wise: no aliasing temporary
+            z = next;
             z.diagonal().array() += u(k, j);
         }
         if (feedthrough)
             for (int j = 0; j < Nu; ++j)
                 for (int r = 0; r < Ny; ++r) rows(r, n_x0 + n_b + j * Ny + r) = u(k, j);
-        if (estimate_x0) free = A * free;
+        if (estimate_x0) {
+            const matrix<double, Nx, Nx> next = A.lazyProduct(free);
+            free = next;
+        }
     }
     if (!phi.allFinite())
         throw std::domain_error("estimate_bd_x0: the simulated responses overflow; A is unstable over this record");

@@ -162,11 +162,13 @@ subspace_result<Nx, Nu, Ny> subspace_identify(const Eigen::MatrixBase<DU>& u, co
 }  // namespace detail
 
 // Singular values of the weighted projection for order selection, before an
-// order is chosen (block_rows = 0 takes min(15, the cap)).
+// order is chosen (block_rows = 0 takes min(15, the cap)). MOESP by default:
+// its projection removes the future inputs, so the noise floor is flatter and
+// the gap at the true order clearer than in the unweighted N4SID projection.
 template <class DU, class DY>
 [[nodiscard]] Eigen::VectorXd subspace_singular_values(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y,
                                                        subspace_options opt = {},
-                                                       subspace_method method = subspace_method::n4sid) {
+                                                       subspace_method method = subspace_method::moesp) {
     detail::check_io(u, y, 2, "subspace_singular_values");
     const int cap = detail::max_block_rows(u.rows(), u.cols(), y.cols());
     if (opt.block_rows == 0) opt.block_rows = std::min(15, cap);

@@ -1,0 +1,195 @@
+// The paper's identification experiment (Sung, Lee & Lee, Fig. 6-8, Table 1),
+// redone with sloop: a 90 V, 100 Hz triangle drives the Table 1 plant through
+// a Prandtl-Ishlinskii hysteresis (sloop/hysteresis), the displacement is
+// measured at 1 MHz with sensor noise, and a second-order model is identified
+// by N4SID and MOESP, refined by the simulation-error fit (BFGS, dual-number gradients)
+// and converted to continuous time to be set beside Table 1. Then the same
+// workflow on the real data sets of ../shared/data.
+//
+// Usage: sloop_paper_identification [output.csv]   (default identification_paper.csv)
+// Plot:  python3 examples/plots/identification_paper.py output.csv docs/figures
+
+#include <sloop/hysteresis/prandtl_ishlinskii.hpp>
+#include <sloop/ident/convert.hpp>
+#include <sloop/ident/fit.hpp>
+#include <sloop/ident/moesp.hpp>
+#include <sloop/ident/n4sid.hpp>
+#include <sloop/ident/order.hpp>
+#include <sloop/ident/refine.hpp>
+#include <sloop/ident/validation.hpp>
+#include <sloop/reference/references.hpp>
+#include <sloop/sim/discretize.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+
+using namespace sloop;
+
+namespace {
+
+using plant2 = state_space<double, 2, 1, 1>;
+
+plant2 table1() {
+    plant2 p;
+    p.A << 0, 1, -1.9512e7, -57018;
+    p.B << 0.00591, -333.55;
+    p.C << 1, 0;
+    return p;
+}
+
+struct summary {
+    std::complex<double> p1, p2;
+    double zero, dc;
+    plant2 form;  // x = [X, dX/dt] as in Table 1
+};
+
+summary describe(const plant2& c) {
+    const plant2 f = observable_coordinates(c);
+    Eigen::EigenSolver<matrix<double, 2, 2>> es(f.A, false);
+    auto p1 = es.eigenvalues()(0), p2 = es.eigenvalues()(1);
+    if (p1.real() < p2.real()) std::swap(p1, p2);
+    // C = [1 0]: G(s) = (b1 s + b0) / (s^2 + a1 s + a0) with b1 = CB, b0 = CAB + a1 CB
+    const double a0 = -f.A(1, 0), a1 = -f.A(1, 1);
+    const double b1 = f.B(0), b0 = f.B(1) + a1 * f.B(0);
+    return {p1, p2, -b0 / b1, b0 / a0 + f.D(0, 0), f};
+}
+
+void print_row(const char* name, const summary& s, double fit) {
+    std::printf("%-28s %10.1f %12.1f %10.1f %12.4e %9.3g %11.3f %9.2f\n", name, s.p1.real(), s.p2.real(), s.zero,
+                s.dc, s.form.A(1, 0), s.form.A(1, 1), fit);
+    std::printf("%-28s   A = [0 1; %.5g %.5g], B = [%.5g; %.5g], C = [%.3g %.3g]%s\n", "", s.form.A(1, 0),
+                s.form.A(1, 1), s.form.B(0), s.form.B(1), s.form.C(0), s.form.C(1),
+                s.p1.imag() != 0.0 ? "  (complex pair)" : "");
+}
+
+// d2c can fail honestly (a real discrete pole at z <= 0 has no continuous
+// ZOH counterpart): then the discrete poles are printed instead.
+void print_discrete(const char* name, const discrete_state_space<double, 2, 1, 1>& d, double fit) {
+    try {
+        print_row(name, describe(d2c(d)), fit);
+    } catch (const std::domain_error& e) {
+        Eigen::EigenSolver<matrix<double, 2, 2>> es(d.A, false);
+        std::printf("%-28s discrete poles %.5g%+.5gi, %.5g%+.5gi; fit %.2f %%\n%-28s   %s\n", name,
+                    es.eigenvalues()(0).real(), es.eigenvalues()(0).imag(), es.eigenvalues()(1).real(),
+                    es.eigenvalues()(1).imag(), fit, "", e.what());
+    }
+}
+
+void header() {
+    std::printf("%-28s %10s %12s %10s %12s %9s %11s %9s\n", "model", "pole1", "pole2", "zero", "DC gain",
+                "A21", "A22", "fit %");
+    std::printf("%-28s %10s %12s %10s %12s %9s %11s %9s\n", "", "[rad/s]", "[rad/s]", "[rad/s]", "[m/V]", "", "", "");
+}
+
+void real_data(const std::string& rel, int nu) {
+    const std::string path = std::string(SLOOP_DATA_DIR) + "/" + rel;
+    if (!std::filesystem::exists(path)) {
+        std::printf("SKIPPED: %s not found\n", path.c_str());
+        return;
+    }
+    const table t = read_csv(path);
+    std::vector<std::string> in, out;
+    for (std::size_t j = 0; j < t.names.size(); ++j) (static_cast<int>(j) < nu ? in : out).push_back(t.names[j]);
+    const id_data d = read_id_data(path, in, out);
+    auto report = [&](const char* what, const auto& model, const auto& x0) {
+        const Eigen::VectorXd f = fit_percent_per_output(d.y, simulate_output(model, x0, d.u));
+        const residual_analysis r = analyze_residuals(model, x0, d.u, d.y);
+        std::printf("  %-22s fit %s %%  residual white: %s, independent of input: %s\n", what,
+                    [&] { std::string s; for (Eigen::Index j = 0; j < f.size(); ++j) s += std::to_string(f(j)).substr(0, 6) + " "; return s; }().c_str(),
+                    r.white ? "yes" : "no", r.independent ? "yes" : "no");
+    };
+    std::printf("%s (%ld samples)\n", rel.c_str(), static_cast<long>(d.samples()));
+    if (nu == 1) {
+        const int i = rel.find("ib01") != std::string::npos ? 15 : 0;
+        const auto id = n4sid<4>(d, {.block_rows = i, .feedthrough = true});
+        std::printf("  order suggested by the singular values: %d\n", suggest_order(id.singular_values, 10));
+        report("n4sid order 4", id.model, id.x0);
+        const auto mo = moesp<4>(d, {.block_rows = i, .feedthrough = true});
+        report("moesp order 4", mo.model, mo.x0);
+        const auto rf = refine(id, d.u, d.y);
+        report("n4sid + refine", rf.model, rf.x0);
+    } else {
+        const auto id = n4sid<8, 2, 2>(d, {.feedthrough = true});
+        std::printf("  order suggested by the singular values: %d\n", suggest_order(id.singular_values, 12));
+        report("n4sid order 8", id.model, id.x0);
+        const auto mo = moesp<8, 2, 2>(d, {.feedthrough = true});
+        report("moesp order 8", mo.model, mo.x0);
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string csv = argc > 1 ? argv[1] : "identification_paper.csv";
+    const double dt = 1e-6;  // 1 MHz: the fast pole -56674 rad/s moves z by 5.5% per sample
+    const int n = 30000;     // three periods of the 100 Hz triangle
+    const triangle<double> drive{.amplitude = 90.0, .frequency = 100.0, .offset = 0.0};
+
+    // Hysteresis in front of the linear dynamics: an elastic part and three
+    // plays, about 8% loop width at 90 V (the shape of a PZT stack's loop).
+    prandtl_ishlinskii<double, 4> hyst;
+    hyst.thresholds << 0.0, 6.0, 15.0, 30.0;
+    hyst.weights << 0.80, 0.10, 0.06, 0.04;
+    const auto plant = zoh(table1(), dt);
+
+    Eigen::VectorXd u(n), y(n), y_lin(n), y_clean(n);
+    std::mt19937 gen(7);
+    std::normal_distribution<double> noise(0.0, 2e-9);  // 2 nm RMS: a capacitive sensor's resolution
+    auto hs = hyst.initial_state();
+    vector<double, 2> x = vector<double, 2>::Zero(), xl = x;
+    for (int k = 0; k < n; ++k) {
+        u(k) = drive.value(k * dt);
+        const double v = hyst.update(hs, u(k));
+        const vector<double, 1> vk(v), uk(u(k));
+        y_clean(k) = (plant.C * x)(0);
+        y(k) = y_clean(k) + noise(gen);
+        y_lin(k) = (plant.C * xl)(0) + noise(gen);
+        x = plant.next(x, vk);
+        xl = plant.next(xl, uk);
+    }
+
+    std::printf("Paper experiment: 90 V 100 Hz triangle, Table 1 plant, 1 MHz, 2 nm noise, %d samples\n\n", n);
+    header();
+    print_row("Table 1 (paper)", describe(table1()), NAN);
+
+    // Without hysteresis first: the method must give Table 1 back.
+    // 30 block rows span 30 us, about two time constants of the fast pole.
+    const subspace_options opt{.block_rows = 30, .dt = dt};
+    const auto lin = n4sid<2>(u, y_lin, opt);
+    print_discrete("n4sid, linear plant", lin.model, fit_percent(lin, u, y_lin));
+    const auto lin_mo = moesp<2>(u, y_lin, opt);
+    print_discrete("moesp, linear plant", lin_mo.model, fit_percent(lin_mo, u, y_lin));
+    const auto lin_rf = refine(lin_mo, u, y_lin);
+    print_discrete("moesp + refine, linear", lin_rf.model, fit_percent(lin_rf.model, lin_rf.x0, u, y_lin));
+
+    const auto id = n4sid<2>(u, y, opt);
+    print_discrete("n4sid, with hysteresis", id.model, fit_percent(id, u, y));
+    const auto mo = moesp<2>(u, y, opt);
+    print_discrete("moesp, with hysteresis", mo.model, fit_percent(mo, u, y));
+    const auto rf = refine(mo, u, y);
+    print_discrete("moesp + refine, hysteresis", rf.model, fit_percent(rf.model, rf.x0, u, y));
+    std::printf("\nrefine: mean squared scaled error %.4g -> %.4g in %ld evaluations\n", rf.cost_before,
+                rf.cost_after, rf.evaluations);
+    const residual_analysis ra = analyze_residuals(rf.model, rf.x0, u, y);
+    std::printf("residuals: white %s (%d lags outside), independent of input %s (%d outside): the hysteresis "
+                "is what a linear model leaves\n\n",
+                ra.white ? "yes" : "no", ra.auto_outside, ra.independent ? "yes" : "no", ra.cross_outside);
+
+    const Eigen::VectorXd yhat = simulate_output(rf.model, rf.x0, u);
+    const Eigen::VectorXd yhat_n4 = simulate_output(id.model, id.x0, u);
+    std::vector<double> tc(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) tc[static_cast<std::size_t>(k)] = k * dt;
+    auto col = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    write_csv(csv, {"t_s", "voltage_V", "measured_m", "noise_free_m", "n4sid_m", "refined_m"},
+              {tc, col(u), col(y), col(y_clean), col(yhat_n4), col(yhat)});
+    std::printf("wrote %s\n\nReal data sets\n", csv.c_str());
+
+    real_data("slicot/ib01_example.csv", 1);
+    real_data("daisy/robot_arm.csv", 1);
+    real_data("daisy/cd_player_arm.csv", 2);
+    return 0;
+}

@@ -1,0 +1,78 @@
+// ARX least squares against the generating difference equation, and the
+// residual tests against cases whose answer is known (right model: white and
+// independent; wrong order or wrong gain: detected).
+
+#include <catch2/catch.hpp>
+
+#include "known_system.hpp"
+
+#include <sloop/ident/arx.hpp>
+#include <sloop/ident/n4sid.hpp>
+#include <sloop/ident/validation.hpp>
+
+using namespace sloop;
+using namespace ident_test;
+
+namespace {
+// y[k] = 1.5 y[k-1] - 0.7 y[k-2] + u[k-1] + 0.5 u[k-2] + e[k]
+Eigen::VectorXd arx_data(const Eigen::VectorXd& u, const Eigen::VectorXd& e) {
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(u.size());
+    for (Eigen::Index k = 2; k < u.size(); ++k) y(k) = 1.5 * y(k - 1) - 0.7 * y(k - 2) + u(k - 1) + 0.5 * u(k - 2) + e(k);
+    return y;
+}
+}  // namespace
+
+TEST_CASE("ARX recovers the difference equation", "[ident][arx]") {
+    const Eigen::VectorXd u = white(5000, 1, 51);
+    const auto exact = arx<2, 2, 1>(u, arx_data(u, Eigen::VectorXd::Zero(5000)));
+    CHECK(exact.a(0) == Approx(-1.5).margin(1e-10));
+    CHECK(exact.a(1) == Approx(0.7).margin(1e-10));
+    CHECK(exact.b(0) == Approx(1.0).margin(1e-10));
+    CHECK(exact.b(1) == Approx(0.5).margin(1e-10));
+    // equation noise is white, so least squares is consistent: sigma 0.1 over
+    // 5000 samples gives standard errors ~2e-3; tolerance 0.02
+    const Eigen::VectorXd e = white(5000, 1, 52, 0.1);
+    const auto noisy = arx<2, 2, 1>(u, arx_data(u, e));
+    CHECK(noisy.a(0) == Approx(-1.5).margin(0.02));
+    CHECK(noisy.a(1) == Approx(0.7).margin(0.02));
+    CHECK(noisy.b(0) == Approx(1.0).margin(0.02));
+    CHECK(noisy.b(1) == Approx(0.5).margin(0.02));
+    CHECK(noisy.noise_variance == Approx(0.01).epsilon(0.1));
+}
+
+TEST_CASE("ARX state-space form reproduces the difference equation", "[ident][arx]") {
+    arx_model<2, 3, 0> m;  // Nk = 0: a direct feedthrough b1
+    m.a << -1.2, 0.5;
+    m.b << 0.3, 1.0, -0.4;
+    const auto ss = m.state_space();
+    static_assert(decltype(ss)::states == 2);
+    const Eigen::VectorXd u = white(200, 1, 53);
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(200);
+    for (Eigen::Index k = 0; k < 200; ++k) {
+        y(k) = 0.3 * u(k) + (k >= 1 ? 1.2 * y(k - 1) + 1.0 * u(k - 1) : 0.0) + (k >= 2 ? -0.5 * y(k - 2) - 0.4 * u(k - 2) : 0.0);
+    }
+    CHECK((simulate_output(ss, ss.initial_state(), u) - y).cwiseAbs().maxCoeff() < 1e-10);
+    CHECK_THROWS_AS((arx<2, 2, 1>(Eigen::VectorXd::Ones(100), Eigen::VectorXd::Ones(100))), std::domain_error);
+}
+
+TEST_CASE("residual tests accept the right model and reject wrong ones", "[ident][validation]") {
+    const auto truth = siso4();
+    const Eigen::Index n = 4000;
+    const Eigen::VectorXd u = white(n, 1, 61);
+    const Eigen::VectorXd y = Eigen::VectorXd(simulate_output(truth, truth.initial_state(), u)) + white(n, 1, 62, 0.05);
+    // the true model leaves exactly the white noise, independent of u
+    const auto right = analyze_residuals(truth, truth.initial_state(), u, y);
+    CHECK(right.auto_bound == Approx(2.5758 / std::sqrt(4000.0)).epsilon(1e-4));
+    CHECK(right.autocorrelation(0, 0) == Approx(1.0));
+    CHECK(right.white);
+    CHECK(right.independent);
+    // an order-1 model leaves coloured, input-dependent residuals
+    const auto low = n4sid<1>(u, y);
+    const auto wrong = analyze_residuals(low.model, low.x0, u, y);
+    CHECK_FALSE(wrong.white);
+    CHECK_FALSE(wrong.independent);
+    // a gain error of 10% correlates the residual with the input
+    auto scaled = truth;
+    scaled.B *= 1.1;
+    CHECK_FALSE(analyze_residuals(scaled, truth.initial_state(), u, y).independent);
+}
