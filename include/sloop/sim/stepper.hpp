@@ -73,7 +73,11 @@ concept SelfSampling = requires(const P& p, S dt) { p.sampled(dt); };
 template <class K, Plant P>
 [[nodiscard]] auto make_stepper(const P& p, double dt, rk4_options opt = {}) {
     if constexpr (SelfSampling<P, double>) {
-        return p.sampled(dt);
+        // A self-sampling plant on another scalar is asked for a stepper on K.
+        if constexpr (std::is_same_v<scalar_t<P>, K>)
+            return p.sampled(dt);
+        else
+            return p.template sampled<K>(dt);
     } else if constexpr (LinearPlant<P>) {
         using S = scalar_t<P>;
         const state_space<S, P::states, P::inputs, P::outputs> ss{p.A, p.B, p.C, p.D};
