@@ -62,18 +62,33 @@ std::optional<modal_loop<N>> make_modal(const linear_loop_model<N>& m, double ma
     const vector<double, N> dscale = balance_in_place<double, N>(a);
     const int n = m.n;
     const rmat ab = a.topLeftCorner(n, n).template cast<real_w>();
-    rvec bb(n), jb(n), cb(n);
-    for (int i = 0; i < n; ++i) {
-        bb(i) = static_cast<real_w>(m.B(i) / dscale(i));
-        jb(i) = static_cast<real_w>(m.jump(i) / dscale(i));
-        cb(i) = static_cast<real_w>(m.ce(i) * dscale(i));
+    // Steady state per unit reference on the fixed-size matrix (inactive
+    // states decoupled at -1 and at rest), in extended precision.
+    using fmat = matrix<real_w, N, N>;
+    using fvec = vector<real_w, N>;
+    fmat af = a.template cast<real_w>();
+    fvec bf = fvec::Zero(), jf = fvec::Zero(), cf = fvec::Zero();
+    for (int i = 0; i < N; ++i) {
+        if (i >= n) {
+            af(i, i) = -1.0L;
+            continue;
+        }
+        bf(i) = static_cast<real_w>(m.B(i) / dscale(i));
+        jf(i) = static_cast<real_w>(m.jump(i) / dscale(i));
+        cf(i) = static_cast<real_w>(m.ce(i) * dscale(i));
     }
-    const Eigen::PartialPivLU<rmat> alu(ab);
-    const real_w anorm = ab.cwiseAbs().colwise().sum().maxCoeff();
-    if (!(std::abs(alu.determinant()) > 0.0L)) return std::nullopt;
-    const rvec s = -alu.solve(bb);  // steady state per unit reference
-    if (!(s.allFinite()) || (ab * s + bb).cwiseAbs().maxCoeff() > 1e-8L * (anorm * s.cwiseAbs().maxCoeff() + bb.cwiseAbs().maxCoeff()))
+    const Eigen::FullPivLU<fmat> alu(af);
+    if (!alu.isInvertible()) return std::nullopt;
+    const fvec s = -alu.solve(bf);
+    const real_w anorm = af.cwiseAbs().colwise().sum().maxCoeff();
+    const real_w resid = (af * s + bf).cwiseAbs().maxCoeff();
+    if (!s.allFinite() || resid > 1e-8L * (anorm * s.cwiseAbs().maxCoeff() + bf.cwiseAbs().maxCoeff()))
         return std::nullopt;
+    rvec js = rvec::Zero(n), cb = rvec::Zero(n);
+    for (int i = 0; i < n; ++i) {
+        js(i) = jf(i) - s(i);
+        cb(i) = cf(i);
+    }
     const Eigen::EigenSolver<rmat> es(ab, true);
     if (es.info() != Eigen::Success) return std::nullopt;
     const typename out::cmat v = es.eigenvectors();
@@ -86,10 +101,10 @@ std::optional<modal_loop<N>> make_modal(const linear_loop_model<N>& m, double ma
     r.condition = cond;
     r.lambda = es.eigenvalues();
     r.ce_v = (cb.transpose().template cast<cplx>() * v).transpose();
-    r.q = vinv * (jb - s).template cast<cplx>();
+    r.q = vinv * js.template cast<cplx>();
     r.has_integrator = m.integrator_index >= 0;
     // With an integrator the steady error is zero exactly (z' = e = 0).
-    r.e_ss = r.has_integrator ? 0.0L : cb.dot(s) + static_cast<real_w>(m.de);
+    r.e_ss = r.has_integrator ? 0.0L : cf.dot(s) + static_cast<real_w>(m.de);
     return r;
 }
 

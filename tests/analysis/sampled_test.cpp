@@ -1,0 +1,61 @@
+// The sampled-data loop matrix against simulate(), and sampled_stable against
+// the Jury test of its characteristic polynomial.
+#include <catch2/catch.hpp>
+
+#include <sloop/analysis/sampled_stable.hpp>
+#include <sloop/loop/closed_loop.hpp>
+#include <sloop/reference/references.hpp>
+#include <sloop/sim/simulate.hpp>
+
+#include "paper_loop.hpp"
+
+using namespace sloop;
+using sloop_test::make_pid;
+
+TEST_CASE("iterating the sampled loop matrix reproduces simulate()", "[sampled]") {
+    pwm<double> r;
+    r.amplitude = 1.5e-6;
+    r.frequency = 1000;
+    state_space<double, 2, 1, 1> fed = sloop_test::paper_plant();
+    fed.D << 1e-8;  // a feedthrough exercises y[k] = C x[k] + D v[k-1]
+    for (auto c : {make_pid(2, 8, 5e-3, 1e-4), make_pid(10.3147, 6.0e3, 0, 0), make_pid(1, 0, 1e-3, 0)}) {
+        for (auto dm : {derivative_on::error, derivative_on::measurement}) {
+            c.derivative = dm;
+            for (const auto& plant : {sloop_test::paper_plant(), fed}) {
+                const auto loop = closed_loop(r, c, gain<double>{sloop_test::converter}, plant);
+                const double dt = 1e-6;
+                const auto tr = simulate(loop, horizon<double>{dt, 3e-3});
+                const auto m = sampled_closed_loop(loop, dt);
+                using M = std::remove_cvref_t<decltype(m)>;
+                vector<double, M::size> x = vector<double, M::size>::Zero();
+                double worst = 0.0, scale = 0.0;
+                for (std::size_t k = 0; k < tr.size(); ++k) {
+                    const double rk = r.value(static_cast<double>(k) * dt);
+                    const double y = m.cy.dot(x), u = m.cu.dot(x) + m.du * rk;
+                    worst = std::max({worst, std::abs(y - tr.output[k](0)), 1e-6 * std::abs(u - tr.command[k](0))});
+                    scale = std::max(scale, std::abs(tr.output[k](0)));
+                    x = (m.Phi * x + m.Gamma * rk).eval();
+                }
+                // same arithmetic in another order: rounding grows over 3000 steps
+                CHECK(worst <= 1e-9 * scale);
+            }
+        }
+    }
+}
+
+TEST_CASE("sampled_stable agrees with the Jury test and with simulation", "[sampled][jury]") {
+    step<double> s;
+    s.amplitude = 1.5e-6;
+    for (double dt : {1e-5, 1e-6}) {
+        for (const auto& c : {make_pid(2, 8, 5, 1e-5), make_pid(10.3147, 6.0e3, 2.4951, 1e-5), make_pid(2, 8, 5e-3, 1e-4),
+                              make_pid(10.3147, 6.0e3, 0, 0), make_pid(2, 8, 5, 0)}) {
+            const auto loop = closed_loop(s, c, gain<double>{sloop_test::converter}, sloop_test::paper_plant());
+            const bool st = sampled_stable(loop, dt);
+            CHECK(jury(sampled_characteristic_polynomial(loop, dt)).stable == st);
+            // an unstable sampled loop grows: its simulated error blows past the step size
+            const auto tr = simulate(loop, horizon<double>{dt, 2000 * dt});
+            const double last = tr.diverged ? INFINITY : std::abs(tr.error.back()(0));
+            if (!st) CHECK(!(last < 1e-3));
+        }
+    }
+}
