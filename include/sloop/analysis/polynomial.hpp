@@ -52,7 +52,7 @@ template <std::size_t M>
     return p;
 }
 
-// Product of polynomials given lowest-first helpers are avoided: both highest first.
+// a * b, both highest degree first; the result capacity N must hold the product.
 template <int N, int A, int B>
 [[nodiscard]] polynomial<N> poly_multiply(const polynomial<A>& a, const polynomial<B>& b) {
     static_assert(A + B <= N, "poly_multiply: the product does not fit the result's capacity");
