@@ -89,10 +89,21 @@ TEST_CASE("scenario B: both policies beat the start inside the bounds", "[tune]"
         CHECK(t->evaluations > 1);
         // The reported cost is the kernel's cost of the returned controller.
         CHECK(t->cost == Approx(ise(loop.with_controller(t->controller), h_b)).epsilon(1e-12));
-        // The start is the loop's gains clamped into the box: kd 5 -> 1e-3.
+        // The start is the loop's gains clamped into the box (kd 5 -> 1e-3); its
+        // sampled loop is unstable (it limit-cycles on the rails at a finite
+        // ISE), so its cost is +inf and tune starts from shrunk gains instead.
         pid<double> start = loop.controller;
         start.kd = 1e-3;
-        CHECK(t->start_cost == Approx(ise(loop.with_controller(start), h_b)).epsilon(1e-12));
+        CHECK(sampled_spectral_radius(loop.with_controller(start), h_b.dt) > 1.0);
+        CHECK(std::isinf(t->start_cost));
+        // Independent check of stability: without the saturation the tuned
+        // loop's error energy over 0.18..0.2 s is tiny next to its first 20 ms.
+        const auto linear = closed_loop(loop.reference, t->controller, gain<double>{6.173e6}, loop.plant);
+        const double j10 = ise(linear, horizon<double>{1e-5, 0.2});
+        const double j9 = ise(linear, horizon<double>{1e-5, 0.18});
+        REQUIRE(std::isfinite(j10));
+        CHECK(j10 - j9 < 2.0 * ise(linear, h_b));
+        CHECK(t->cost < 0.1 * ise(loop.with_controller(start), h_b));
         // The parts of the controller tune does not vary are kept.
         CHECK(t->controller.tf == loop.controller.tf);
         CHECK(t->controller.windup == loop.controller.windup);
@@ -101,10 +112,10 @@ TEST_CASE("scenario B: both policies beat the start inside the bounds", "[tune]"
                                     << " ISE " << t1.cost << " (" << t1.evaluations << " evaluations); bfgs "
                                     << t2.controller.kp << ", " << t2.controller.ki << ", " << t2.controller.kd
                                     << " ISE " << t2.cost << " (" << t2.evaluations << ")");
-    // A tenfold improvement over the start at least (the start cost is dominated
-    // by the slow integral action of ki = 8).
-    CHECK(t1.cost < 0.1 * t1.start_cost);
-    CHECK(t2.cost < 0.1 * t2.start_cost);
+    // Both policies land in the same basin, which Octave's fminsearch also
+    // finds (kp 4.57, ki 2e4, kd 0, ISE 1.103e-15; benchmarks/peers): within 5 %.
+    CHECK(t1.cost == Approx(1.103e-15).epsilon(0.05));
+    CHECK(t2.cost == Approx(1.103e-15).epsilon(0.05));
 }
 
 TEST_CASE("an unstable controller is never returned", "[tune][stability]") {

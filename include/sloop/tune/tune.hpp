@@ -10,6 +10,7 @@
 #include <sloop/loop/closed_loop.hpp>
 #include <sloop/optim/concepts.hpp>
 #include <sloop/tune/gain_scaling.hpp>
+#include <sloop/tune/sampled_stability.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -48,7 +49,7 @@ template <class C>
 struct tune_result {
     C controller;               // the start controller with the tuned kp, ki, kd
     double cost = 0.0;          // cost of the tuned loop, in the cost's units
-    double start_cost = 0.0;    // cost of the start gains (the loop's, clamped into the bounds)
+    double start_cost = 0.0;    // cost of the start gains (the loop's, clamped into the bounds; +inf if infeasible)
     long evaluations = 0;       // cost evaluations, the start's included
     double seconds = 0.0;       // wall time of the whole tuning
     bool converged = false;     // the policy's verdict
@@ -117,26 +118,35 @@ auto tune_impl(const L& loop, const Cost& cost, const Policy& policy, const vect
     const vector<double, 3> g0(value_of(c0.kp), value_of(c0.ki), value_of(c0.kd));
     const gain_objective<L, Cost, Constraint> unit{loop, cost, feasible, map, 1.0};
 
-    // The start: the loop's gains clamped into the bounds, else the centre of the box.
+    // The start: the loop's gains clamped into the bounds. When those are
+    // infeasible (unstable once sampled, say), walk from them towards the
+    // lower corner of the box (gains shrinking), then try the centre.
     long evaluations = 0;
     vector<double, 3> z0 = map.to_scaled(g0);
-    double j0 = unit(z0);
+    const double j_start = unit(z0);
     ++evaluations;
-    if (!(std::isfinite(j0) && j0 > 0.0)) {
-        const vector<double, 3> centre = 0.5 * (zbox.lower + zbox.upper);
-        const double jc = unit(centre);
+    double j0 = j_start;
+    const auto usable = [](double j) { return std::isfinite(j) && j > 0.0; };
+    for (int k = 1; k <= 12 && !usable(j0); ++k) {
+        const vector<double, 3> z = zbox.lower + (map.to_scaled(g0) - zbox.lower) * std::pow(0.5, k);
+        j0 = unit(z);
         ++evaluations;
-        if (!(std::isfinite(jc) && jc > 0.0))
+        if (usable(j0)) z0 = z;
+    }
+    if (!usable(j0)) {
+        z0 = 0.5 * (zbox.lower + zbox.upper);
+        j0 = unit(z0);
+        ++evaluations;
+        if (!usable(j0))
             throw std::domain_error(
-                "tune: the start gains and the centre of the bounds both give an infeasible loop (cost +inf, zero, "
-                "or rejected by the constraint); give start gains that stabilise the loop");
-        z0 = centre;
-        j0 = jc;
+                "tune: no feasible start found (the start gains, gains shrunk towards the lower bounds and the "
+                "centre of the bounds all give cost +inf or zero, or are rejected by the constraint); give start "
+                "gains that stabilise the loop");
     }
     // Normalizing by the start cost makes the policy's value tolerances relative.
     const gain_objective<L, Cost, Constraint> scaled{loop, cost, feasible, map, j0};
 
-    tune_result<C> res{unit.controller(map.to_gains(z0)), j0, j0, evaluations, 0.0, false, stop_reason::tolerance};
+    tune_result<C> res{unit.controller(map.to_gains(z0)), j0, j_start, evaluations, 0.0, false, stop_reason::tolerance};
     const auto accept = [&](const auto& r) {
         res.evaluations += r.evaluations;
         res.converged = r.converged;
@@ -181,14 +191,33 @@ template <ClosedLoop L, class Cost, class Policy, class Constraint = no_constrai
     return detail::tune_impl<false>(loop, cost.cost, policy, lower, upper, opt, feasible);
 }
 
-// The sampled ISE over h (the benchmarked kernel), the paper's eq. 8.
+// Both constraints must accept the loop.
+template <class A, class B>
+struct both_constraints {
+    A a;
+    B b;
+    template <class L>
+    bool operator()(const L& l) const {
+        return a(l) && b(l);
+    }
+};
+
+// The sampled ISE over h (the benchmarked kernel), the paper's eq. 8. Around
+// a linear plant the sampled loop must also be stable in the small-signal
+// sense (sampled_stability): a saturating drive would otherwise let an
+// unstable loop limit-cycle at a finite cost.
 template <ClosedLoop L, class Policy, class Constraint = no_constraint>
     requires TunablePid<typename L::controller_type>
 [[nodiscard]] auto tune(const L& loop, const horizon<double>& h, const Policy& policy, const vector<double, 3>& lower,
                         const vector<double, 3>& upper, tune_options opt = {}, Constraint feasible = {}) {
     h.validate();
     const auto cost = [h](const auto& l) { return ise(l, h); };
-    return detail::tune_impl<true>(loop, cost, policy, lower, upper, opt, feasible);
+    if constexpr (LinearPlant<typename L::plant_type> && L::plant_type::inputs == 1) {
+        const both_constraints<sampled_stability, Constraint> c{sampled_stability{h.dt}, feasible};
+        return detail::tune_impl<true>(loop, cost, policy, lower, upper, opt, c);
+    } else {
+        return detail::tune_impl<true>(loop, cost, policy, lower, upper, opt, feasible);
+    }
 }
 
 }  // namespace sloop
