@@ -94,7 +94,7 @@ TEST_CASE("scenario B: both policies beat the start inside the bounds", "[tune]"
         // ISE), so its cost is +inf and tune starts from shrunk gains instead.
         pid<double> start = loop.controller;
         start.kd = 1e-3;
-        CHECK(sampled_spectral_radius(loop.with_controller(start), h_b.dt) > 1.0);
+        CHECK(sampled_spectral_radius(small_signal_loop(loop.with_controller(start)), h_b.dt) > 1.0);
         CHECK(std::isinf(t->start_cost));
         // Independent check of stability: without the saturation the tuned
         // loop's error energy over 0.18..0.2 s is tiny next to its first 20 ms.
