@@ -18,6 +18,8 @@
 #include <sloop/reference/references.hpp>
 #include <sloop/sim/simulate.hpp>
 
+#include "common/compensation.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -36,26 +38,10 @@ state_space<double, 2, 1, 1> table1() {
     return p;
 }
 
-// The actuator's hysteresis: a piezo Bouc-Wen element whose loop is about
-// 13 % of the stroke wide (a typical figure for stack actuators).
-bouc_wen_hysteresis<double> actuator() { return {.d = 1.0, .alpha = 0.35, .beta = 0.02, .gamma = 0.006}; }
-
-// Quasi-static identification sweep over the range a task uses: a 1 Hz
-// cosine from 0 V whose peak decays from peak_voltage to 30 % of it, so that
-// the fit sees the major loop and nested minor loops.
 prandtl_ishlinskii<double, 10> identify(const bouc_wen_hysteresis<double>& bw, double peak_voltage) {
-    const int n = 8000;
-    Eigen::VectorXd v(n);
-    for (int k = 0; k < n; ++k) {
-        const double t = k / 1000.0;
-        const double amplitude = 0.5 * peak_voltage * (1.0 - 0.1 * std::floor(t));
-        v(k) = amplitude * (1.0 - std::cos(2.0 * M_PI * t));
-    }
-    const Eigen::VectorXd w = response_of(bw, v);
-    const auto pi = fit_prandtl_ishlinskii<10>(v, w);
-    const double err = (pi.response(v) - w).norm() / (w.array() - w.mean()).matrix().norm();
-    std::printf("PI<10> fit of the actuator on a 0..%.0f V sweep: NRMSE fit %.2f %%\n", peak_voltage, 100.0 * (1.0 - err));
-    return pi;
+    auto fitted = paper::identify_actuator(bw, peak_voltage);
+    std::printf("PI<10> fit of the actuator on a 0..%.0f V sweep: NRMSE fit %.2f %%\n", peak_voltage, fitted.fit_percent);
+    return fitted.model;
 }
 
 struct outcome {
@@ -93,7 +79,7 @@ int main(int argc, char** argv) {
         if (a == "--kd") c.kd = std::stod(argv[i + 1]);
         if (a == "--tf") c.tf = std::stod(argv[i + 1]);
     }
-    const auto bw = actuator();
+    const auto bw = paper::bouc_wen_actuator();
     prandtl_ishlinskii<double, 1> none;  // the identity: no compensation
     none.weights << 1.0;
     const auto plant_pid = hammerstein(hysteresis_cascade<decltype(none), decltype(bw)>{none, bw, 0.0, 180.0}, table1());

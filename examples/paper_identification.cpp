@@ -20,6 +20,8 @@
 #include <sloop/reference/references.hpp>
 #include <sloop/sim/discretize.hpp>
 
+#include "common/experiment.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <cstdio>
@@ -32,35 +34,12 @@ using namespace sloop;
 namespace {
 
 using plant2 = state_space<double, 2, 1, 1>;
-
-plant2 table1() {
-    plant2 p;
-    p.A << 0, 1, -1.9512e7, -57018;
-    p.B << 0.00591, -333.55;
-    p.C << 1, 0;
-    return p;
-}
-
-struct summary {
-    std::complex<double> p1, p2;
-    double zero, dc;
-    plant2 form;  // x = [X, dX/dt] as in Table 1
-};
-
-summary describe(const plant2& c) {
-    const plant2 f = observable_coordinates(c);
-    Eigen::EigenSolver<matrix<double, 2, 2>> es(f.A, false);
-    auto p1 = es.eigenvalues()(0), p2 = es.eigenvalues()(1);
-    if (p1.real() < p2.real()) std::swap(p1, p2);
-    // C = [1 0]: G(s) = (b1 s + b0) / (s^2 + a1 s + a0) with b1 = CB, b0 = CAB + a1 CB
-    const double a0 = -f.A(1, 0), a1 = -f.A(1, 1);
-    const double b1 = f.B(0), b0 = f.B(1) + a1 * f.B(0);
-    return {p1, p2, -b0 / b1, b0 / a0 + f.D(0, 0), f};
-}
+using paper::describe;
+using summary = paper::model_summary;
 
 void print_row(const char* name, const summary& s, double fit) {
     std::printf("%-28s %10.1f %12.1f %10.1f %12.4e %9.3g %11.3f %9.2f\n", name, s.p1.real(), s.p2.real(), s.zero,
-                s.dc, s.form.A(1, 0), s.form.A(1, 1), fit);
+                s.dc_gain, s.form.A(1, 0), s.form.A(1, 1), fit);
     std::printf("%-28s   A = [0 1; %.5g %.5g], B = [%.5g; %.5g], C = [%.3g %.3g]%s\n", "", s.form.A(1, 0),
                 s.form.A(1, 1), s.form.B(0), s.form.B(1), s.form.C(0), s.form.C(1),
                 s.p1.imag() != 0.0 ? "  (complex pair)" : "");
@@ -126,35 +105,16 @@ void real_data(const std::string& rel, int nu) {
 int main(int argc, char** argv) {
     const std::string csv = argc > 1 ? argv[1] : "identification_paper.csv";
     const double dt = 1e-6;  // 1 MHz: the fast pole -56674 rad/s moves z by 5.5% per sample
-    const int n = 30000;     // three periods of the 100 Hz triangle
-    const triangle<double> drive{.amplitude = 90.0, .frequency = 100.0, .offset = 0.0};
-
-    // Hysteresis in front of the linear dynamics: an elastic part and three
-    // plays, about 8% loop width at 90 V (the shape of a PZT stack's loop).
-    prandtl_ishlinskii<double, 4> hyst;
-    hyst.thresholds << 0.0, 6.0, 15.0, 30.0;
-    hyst.weights << 0.80, 0.10, 0.06, 0.04;
-    const auto plant = zoh(table1(), dt);
-
-    Eigen::VectorXd u(n), y(n), y_lin(n), y_clean(n);
-    std::mt19937 gen(7);
-    std::normal_distribution<double> noise(0.0, 2e-9);  // 2 nm RMS: a capacitive sensor's resolution
-    auto hs = hyst.initial_state();
-    vector<double, 2> x = vector<double, 2>::Zero(), xl = x;
-    for (int k = 0; k < n; ++k) {
-        u(k) = drive.value(k * dt);
-        const double v = hyst.update(hs, u(k));
-        const vector<double, 1> vk(v), uk(u(k));
-        y_clean(k) = (plant.C * x)(0);
-        y(k) = y_clean(k) + noise(gen);
-        y_lin(k) = (plant.C * xl)(0) + noise(gen);
-        x = plant.next(x, vk);
-        xl = plant.next(xl, uk);
-    }
+    const paper::experiment_record rec = paper::triangle_experiment(dt, 3);
+    const int n = static_cast<int>(rec.voltage.size());  // three periods of the 100 Hz triangle
+    const Eigen::VectorXd& u = rec.voltage;
+    const Eigen::VectorXd& y = rec.measured;
+    const Eigen::VectorXd& y_lin = rec.linear_measured;
+    const Eigen::VectorXd& y_clean = rec.noise_free;
 
     std::printf("Paper experiment: 90 V 100 Hz triangle, Table 1 plant, 1 MHz, 2 nm noise, %d samples\n\n", n);
     header();
-    print_row("Table 1 (paper)", describe(table1()), NAN);
+    print_row("Table 1 (paper)", describe(paper::plant()), NAN);
 
     // Without hysteresis first: the method must give Table 1 back.
     // 30 block rows span 30 us, about two time constants of the fast pole.

@@ -12,21 +12,6 @@
 
 namespace {
 
-// "Uncontrolled" is the actuator driven open loop: the reference converted
-// to volts, no feedback. A user-written Controller block is all it takes.
-struct open_loop_command {
-    using scalar_type = double;
-    static constexpr int inputs = 1;
-    static constexpr int outputs = 1;
-    struct state_type {};
-    state_type initial_state() const { return {}; }
-    sloop::vector<double, 1> step(state_type&, const sloop::vector<double, 1>& r, const sloop::vector<double, 1>&,
-                                  double, const sloop::limits<double, 1>&) const {
-        return r;
-    }
-};
-static_assert(sloop::Controller<open_loop_command>);
-
 template <class Trace>
 double rms_error(const Trace& tr) {
     double s = 0;
@@ -41,7 +26,7 @@ void track(const char* name, const Reference& r, const std::filesystem::path& ou
     pi.kd = 0.0;  // the PI part of Table 2's optimized gains
     const horizon<double> h{.dt = 1e-6, .duration = 0.04};
     const auto loop = closed_loop(r, pi, paper::drive(), paper::plant());
-    const auto open = closed_loop(r, open_loop_command{}, paper::drive(), paper::plant());
+    const auto open = closed_loop(r, paper::open_loop_command{}, paper::drive(), paper::plant());
     const double j = ise(loop, h);
     const double j_open = ise(open, h);
     const auto tr = simulate(loop, h);

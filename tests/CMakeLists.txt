@@ -75,3 +75,11 @@ add_test(NAME "consumer: add_subdirectory"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties("consumer: find_package" "consumer: add_subdirectory"
                      PROPERTIES PASS_REGULAR_EXPRESSION "consumer output: [0-9.e+-]+ 20000")
+
+# The main job at a reduced size: its report, figures' data and key numbers.
+if(TARGET sloop_paper_reproduction)
+  add_test(NAME "main job: paper reproduction (quick)"
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:sloop_paper_reproduction>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/main_job_report
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/main_job/check_report.cmake)
+endif()

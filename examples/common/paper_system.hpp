@@ -54,6 +54,21 @@ inline sloop::pwm<double> duty_cycle_reference() {
     return r;
 }
 
+// "Uncontrolled" is the actuator driven open loop: the reference converted
+// to volts, no feedback. A user-written Controller block is all it takes.
+struct open_loop_command {
+    using scalar_type = double;
+    static constexpr int inputs = 1;
+    static constexpr int outputs = 1;
+    struct state_type {};
+    state_type initial_state() const { return {}; }
+    sloop::vector<double, 1> step(state_type&, const sloop::vector<double, 1>& r, const sloop::vector<double, 1>&,
+                                  double, const sloop::limits<double, 1>&) const {
+        return r;
+    }
+};
+static_assert(sloop::Controller<open_loop_command>);
+
 // Runs a plotting script from examples/plots when python3 and matplotlib
 // are there; a plot is never required, so a missing tool is only reported.
 inline void plot(const std::string& script, const std::string& folder) {

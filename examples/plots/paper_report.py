@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""The figures of the main job's report (sloop_paper_reproduction), drawn
+from the CSV files it writes: the paper's Fig. 6, 7, 8, 11, 12, 13 and 14,
+the stability maps and the hysteresis compensation."""
+import csv
+import pathlib
+import sys
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError:
+    print("matplotlib/numpy missing: figures skipped")
+    sys.exit(0)
+
+import pwm_tracking  # noqa: E402  (beside this file)
+
+
+def read(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def save(fig, path):
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def experiment(folder):
+    d = read(folder / "experiment.csv")
+    t = 1e3 * d["t_s"]
+    fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
+    ax.plot(t, d["voltage_V"], color="tab:gray", lw=1.0, label="input voltage")
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("voltage [V]")
+    ax2 = ax.twinx()
+    ax2.plot(t, 1e6 * d["measured_m"], color="tab:blue", lw=1.0, label="measured displacement")
+    ax2.set_ylabel("displacement [µm]")
+    ax.set_title("Fig. 6: response to a 90 V, 100 Hz triangle (simulated actuator with hysteresis)")
+    lines = ax.get_lines() + ax2.get_lines()
+    ax.legend(lines, [l.get_label() for l in lines], loc="upper right", fontsize=9)
+    ax.grid(alpha=0.3)
+    save(fig, folder / "fig06_experiment.png")
+
+    fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
+    ax.plot(t, 1e6 * d["measured_m"], color="tab:blue", lw=1.0, label="measured")
+    ax.plot(t, 1e6 * d["model_m"], color="tab:red", lw=1.0, ls="--", label="identified linear model")
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("displacement [µm]")
+    ax.set_title("Fig. 7: measured and model displacement")
+    ax.legend(loc="upper right", fontsize=9)
+    ax.grid(alpha=0.3)
+    save(fig, folder / "fig07_model_vs_measured.png")
+
+    fig, ax = plt.subplots(figsize=(6, 5), constrained_layout=True)
+    n = len(t) // 3  # skip the first period's start-up
+    ax.plot(d["voltage_V"][n:], 1e6 * d["measured_m"][n:], color="tab:blue", lw=1.0, label="measured")
+    ax.plot(d["voltage_V"][n:], 1e6 * d["model_m"][n:], color="tab:red", lw=1.0, ls="--", label="linear model")
+    ax.set_xlabel("input voltage [V]")
+    ax.set_ylabel("displacement [µm]")
+    ax.set_title("Fig. 8: voltage against displacement")
+    ax.legend(loc="upper left", fontsize=9)
+    ax.grid(alpha=0.3)
+    save(fig, folder / "fig08_hysteresis.png")
+
+
+def stability_maps(folder):
+    names = [("stability_continuous.csv", "continuous, ideal derivative"),
+             ("stability_100khz.csv", "sampled at 100 kHz, tf = 10 µs"),
+             ("stability_1mhz.csv", "sampled at 1 MHz, tf = 10 µs")]
+    fig, axes = plt.subplots(1, 3, figsize=(12, 4.2), constrained_layout=True, sharey=True)
+    for ax, (name, title) in zip(axes, names):
+        d = read(folder / name)
+        kp, kd = np.unique(d["kp"]), np.unique(d["kd"])
+        grid = d["stable"].reshape(len(kd), len(kp))
+        ax.pcolormesh(kp, kd, grid, shading="nearest", cmap="RdYlGn", vmin=0, vmax=1)
+        ax.set_yscale("log")
+        ax.set_xlabel("kp")
+        ax.set_title(title, fontsize=10)
+        ax.plot([2, 10.3147], [5, 2.4951], "k*", ms=9, label="Table 2 gains")
+    axes[0].set_ylabel("kd [s]")
+    axes[0].legend(loc="lower right", fontsize=8)
+    fig.suptitle("Stable (green) and unstable (red) gains at ki = 6000 1/s")
+    save(fig, folder / "stability_maps.png")
+
+
+def step_responses(folder):
+    d = read(folder / "step_responses.csv")
+    t = d["t_s"]
+    curves = [("nominal_m", "nominal gains, continuous", "-"),
+              ("paper_m", "paper-optimized gains, continuous", "-"),
+              ("sloop_a_m", "sloop scenario A gains, continuous", "--"),
+              ("sloop_b_m", "sloop scenario B gains, sampled, 0..180 V", "-")]
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.4), constrained_layout=True)
+    ax.axhline(1.5, color="black", lw=0.8, label="reference 1.5 µm")
+    for key, label, ls in curves:
+        ax.plot(1e3 * t, 1e6 * d[key], lw=1.0, ls=ls, label=label)
+        err = np.abs(1.5e-6 - d[key])[1:]
+        ax2.loglog(t[1:], np.maximum(err, 1e-18), lw=1.0, ls=ls, label=label)
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("displacement [µm]")
+    ax.set_title("Fig. 11: step responses")
+    ax.grid(alpha=0.3)
+    ax2.set_xlabel("time [s]")
+    ax2.set_ylabel("|X* - X| [m]")
+    ax2.set_title("the same, as the error on log axes")
+    ax2.grid(alpha=0.3, which="both")
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=9, frameon=False, bbox_to_anchor=(0.5, -0.12))
+    fig.savefig(folder / "fig11_step_responses.png", dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
+def compensation(folder):
+    d = read(folder / "compensation.csv")
+    t = 1e3 * d["t_s"]
+    fig, ax = plt.subplots(figsize=(8, 4.2), constrained_layout=True)
+    ax.plot(t, 1e6 * d["reference_m"], color="black", lw=0.9, label="reference")
+    ax.plot(t, 1e6 * d["pid_m"], lw=1.0, label="PID, actuator with hysteresis")
+    ax.plot(t, 1e6 * d["pid_ff_m"], lw=1.0, ls="--", label="PID + inverse PI feed-forward")
+    ax.plot(t, 1e6 * d["linear_m"], lw=0.8, ls=":", label="PID, actuator without hysteresis")
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("displacement [µm]")
+    ax.set_title("Hysteresis compensation on the paper's loop")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=9, frameon=False)
+    ax.grid(alpha=0.3)
+    save(fig, folder / "fig_compensation.png")
+
+
+def main(folder):
+    folder = pathlib.Path(folder)
+    experiment(folder)
+    stability_maps(folder)
+    step_responses(folder)
+    pwm_tracking.main(folder, label="controlled (scenario B gains)")
+    compensation(folder)
+    print(f"figures written to {folder}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "report")
