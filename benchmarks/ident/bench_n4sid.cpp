@@ -54,11 +54,16 @@ void run(benchmark::State& state, const std::string& rel, int block_rows, int me
     for (Eigen::Index j = 0; j < fit.size(); ++j) state.counters["fit" + std::to_string(j + 1)] = fit(j);
 }
 
+// BENCHMARK_CAPTURE pastes its first argument into a name, so each
+// instantiation gets a plain function name of its own.
+void run_siso(benchmark::State& s, const char* rel, int i, int method) { run<4, 1, 1>(s, rel, i, method); }
+void run_mimo(benchmark::State& s, const char* rel, int i, int method) { run<8, 2, 2>(s, rel, i, method); }
+
 }  // namespace
 
-BENCHMARK_CAPTURE((run<4, 1, 1>), n4sid_ib01, "slicot/ib01_example.csv", 15, 0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE((run<4, 1, 1>), moesp_ib01, "slicot/ib01_example.csv", 15, 1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE((run<4, 1, 1>), n4sid_robot_arm, "daisy/robot_arm.csv", 0, 0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE((run<4, 1, 1>), moesp_robot_arm, "daisy/robot_arm.csv", 0, 1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE((run<8, 2, 2>), n4sid_cd_player, "daisy/cd_player_arm.csv", 0, 0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE((run<8, 2, 2>), moesp_cd_player, "daisy/cd_player_arm.csv", 0, 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run_siso, n4sid_ib01, "slicot/ib01_example.csv", 15, 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run_siso, moesp_ib01, "slicot/ib01_example.csv", 15, 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run_siso, n4sid_robot_arm, "daisy/robot_arm.csv", 0, 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run_siso, moesp_robot_arm, "daisy/robot_arm.csv", 0, 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run_mimo, n4sid_cd_player, "daisy/cd_player_arm.csv", 0, 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(run_mimo, moesp_cd_player, "daisy/cd_player_arm.csv", 0, 1)->Unit(benchmark::kMillisecond);
