@@ -42,7 +42,7 @@ def experiment(folder):
     ax2.set_ylabel("displacement [µm]")
     ax.set_title("Fig. 6: response to a 90 V, 100 Hz triangle (simulated actuator with hysteresis)")
     lines = ax.get_lines() + ax2.get_lines()
-    ax.legend(lines, [l.get_label() for l in lines], loc="upper right", fontsize=9)
+    ax.legend(lines, [l.get_label() for l in lines], loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, fontsize=9, frameon=False)
     ax.grid(alpha=0.3)
     save(fig, folder / "fig06_experiment.png")
 
