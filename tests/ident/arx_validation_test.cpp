@@ -66,9 +66,14 @@ TEST_CASE("residual tests accept the right model and reject wrong ones", "[ident
     CHECK(right.autocorrelation(0, 0) == Approx(1.0));
     CHECK(right.white);
     CHECK(right.independent);
-    // an order-1 model leaves coloured, input-dependent residuals
-    const auto low = n4sid<1>(u, y);
-    const auto wrong = analyze_residuals(low.model, low.x0, u, y);
+    // a first-order model of the wrong dynamics leaves coloured,
+    // input-dependent residuals (built by hand: an order-1 subspace fit of
+    // this record can come out unstable, which estimate_bd_x0 rightly refuses)
+    discrete_state_space<double, 1, 1, 1> low;
+    low.A << 0.5;
+    low.B << 1.0;
+    low.C << 1.0;
+    const auto wrong = analyze_residuals(low, vector<double, 1>::Zero().eval(), u, y);
     CHECK_FALSE(wrong.white);
     CHECK_FALSE(wrong.independent);
     // a gain error of 10% correlates the residual with the input
