@@ -47,11 +47,12 @@ struct offset_nnls_result {
     Eigen::VectorXd weights;
     double offset;
 };
-inline offset_nnls_result nnls_with_offset(const Eigen::MatrixXd& h, const Eigen::VectorXd& y) {
+template <class MH>
+offset_nnls_result nnls_with_offset(const MH& h, const Eigen::VectorXd& y) {
     const Eigen::RowVectorXd hm = h.colwise().mean();
     const double ym = y.mean();
     const Eigen::MatrixXd hc = h.rowwise() - hm;
-    const Eigen::VectorXd w = nnls(hc, y.array() - ym);
+    const Eigen::VectorXd w = nnls(hc, (y.array() - ym).matrix());
     return {w, ym - hm.dot(w)};
 }
 }  // namespace detail

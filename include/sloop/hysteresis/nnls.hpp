@@ -13,10 +13,12 @@
 
 namespace sloop {
 
+// Templates, although they take dynamic matrices: the QR is then instantiated
+// only where a fit is made, not in every translation unit that includes sloop.hpp.
 namespace detail {
 // Least squares on the columns flagged in `passive`, zero elsewhere.
-inline Eigen::VectorXd passive_solve(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
-                                     const std::vector<bool>& passive) {
+template <class MA, class VB>
+Eigen::VectorXd passive_solve(const MA& a, const VB& b, const std::vector<bool>& passive) {
     std::vector<Eigen::Index> cols;
     for (Eigen::Index j = 0; j < a.cols(); ++j)
         if (passive[static_cast<std::size_t>(j)]) cols.push_back(j);
@@ -29,7 +31,11 @@ inline Eigen::VectorXd passive_solve(const Eigen::MatrixXd& a, const Eigen::Vect
 }
 }  // namespace detail
 
-[[nodiscard]] inline Eigen::VectorXd nnls(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, int max_iterations = 0) {
+template <class DA, class DB>
+[[nodiscard]] Eigen::VectorXd nnls(const Eigen::MatrixBase<DA>& a_in, const Eigen::MatrixBase<DB>& b_in,
+                                   int max_iterations = 0) {
+    const Eigen::Ref<const Eigen::MatrixXd> a(a_in);  // no copy of a plain matrix
+    const Eigen::Ref<const Eigen::VectorXd> b(b_in);
     if (a.rows() != b.size()) throw std::invalid_argument("nnls: A must have as many rows as b has entries");
     if (!a.allFinite() || !b.allFinite()) throw std::invalid_argument("nnls: A and b must be finite");
     const Eigen::Index n = a.cols();

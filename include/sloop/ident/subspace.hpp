@@ -78,8 +78,12 @@ struct projection {
 
 // us, ys: scaled data, N x m and N x l. Rows of the Hankel matrix are ordered
 // [Uf; Up; Yp; Yf], so that the past Wp = [Up; Yp] is one contiguous block.
-inline projection weighted_projection(const Eigen::MatrixXd& us, const Eigen::MatrixXd& ys, int i,
-                                      subspace_method method, double rcond) {
+// A template although only MatrixXd reaches it: the QR and the SVDs are then
+// instantiated by the translation units that identify, not by every one that
+// includes sloop.hpp (they cost the compiler tens of seconds).
+template <class DU, class DY>
+projection weighted_projection(const Eigen::MatrixBase<DU>& us, const Eigen::MatrixBase<DY>& ys, int i,
+                               subspace_method method, double rcond) {
     const Eigen::Index m = us.cols(), l = ys.cols();
     const Eigen::Index j = us.rows() - 2 * i + 1;
     const Eigen::Index mi = m * i, li = l * i, r = 2 * (mi + li);
@@ -103,12 +107,12 @@ inline projection weighted_projection(const Eigen::MatrixXd& us, const Eigen::Ma
         o = l32;  // Yf projected on the complement of Uf, restricted to the past
     } else {
         // Oblique projection of Yf along Uf on Wp: L32 L22^+ [L21 L22].
-        Eigen::BDCSVD<Eigen::MatrixXd> svd22(lower.block(p1, p1, p2, p2), Eigen::ComputeThinU | Eigen::ComputeThinV);
+        Eigen::JacobiSVD<Eigen::MatrixXd> svd22(lower.block(p1, p1, p2, p2), Eigen::ComputeThinU | Eigen::ComputeThinV);
         if (rcond > 0.0) svd22.setThreshold(rcond);
         const Eigen::MatrixXd coeff = svd22.solve(l32.transpose()).transpose();  // L32 L22^+
         o = coeff * lower.block(p1, 0, p2, p1 + p2);
     }
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(o, Eigen::ComputeThinU);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(o, Eigen::ComputeThinU);
     return {svd.matrixU(), svd.singularValues()};
 }
 
