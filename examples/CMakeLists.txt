@@ -17,3 +17,14 @@ foreach(src IN LISTS SLOOP_EXAMPLES)
     target_compile_definitions(sloop_${name} PRIVATE SLOOP_HAVE_CLI11=1)
   endif()
 endforeach()
+
+# The tutorial (docs/tutorial.md) runs on the real piezo record: it must
+# print its checks as PASS, and it skips where the data folder is missing.
+if(SLOOP_BUILD_TESTS AND TARGET sloop_tutorial)
+  enable_testing()
+  add_test(NAME "example: tutorial, data to a tuned loop" COMMAND sloop_tutorial)
+  set_tests_properties("example: tutorial, data to a tuned loop" PROPERTIES
+    PASS_REGULAR_EXPRESSION "checks: validation fit >= 90 % PASS, order 2 >= order 1 \\+ 2 points PASS, tuning PASS"
+    SKIP_REGULAR_EXPRESSION "SKIPPED:"
+    TIMEOUT 120)
+endif()
