@@ -2,7 +2,9 @@
 // 0..180 V drive, 100 Hz PWM, 20 ms) beside two baselines measured in the
 // same run: a hand-written scalar loop doing the same arithmetic, and the
 // same loop on dynamic-size Eigen types. Then the kernel's cost against
-// plant order. Compare time_per_step between rows of one run.
+// plant order. Compare time_per_step between rows of one run. The rows of
+// the paper's loop also report the ISE itself (counter J, m^2 s), which
+// benchmarks/peers/run_peers.py compares with Octave's and SciPy's.
 
 #include <sloop/sloop.hpp>
 
@@ -52,6 +54,7 @@ void BM_sloop_ise(benchmark::State& state) {
         benchmark::DoNotOptimize(j);
     }
     set_counters(state, h.steps());
+    state.counters["J"] = sloop::ise(loop, h);
 }
 BENCHMARK(BM_sloop_ise);
 
@@ -94,6 +97,7 @@ void BM_hand_written_ise(benchmark::State& state) {
         benchmark::DoNotOptimize(j);
     }
     set_counters(state, std::llround(duration / dt));
+    state.counters["J"] = hand_written_ise();
 }
 BENCHMARK(BM_hand_written_ise);
 
@@ -133,6 +137,7 @@ void BM_dynamic_eigen_ise(benchmark::State& state) {
         benchmark::DoNotOptimize(j);
     }
     set_counters(state, std::llround(duration / dt));
+    state.counters["J"] = dynamic_eigen_ise();
 }
 BENCHMARK(BM_dynamic_eigen_ise);
 

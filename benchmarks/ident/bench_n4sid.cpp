@@ -1,5 +1,5 @@
 // Subspace identification time on the real data sets, with the fit of each
-// model as a counter, so benchmarks/peers/ident_peers.sh can set them beside
+// model as a counter, so benchmarks/peers/run_peers.py can set them beside
 // Octave's n4sid / moesp (SLICOT) on the same data in one run.
 
 #include <benchmark/benchmark.h>

@@ -2,7 +2,7 @@
 // Scenario B of paper-scenario.md, shared by the tuning benchmarks: the
 // paper's plant sampled at 100 kHz, 0..180 V drive, filtered-derivative PID
 // with clamping anti-windup, 100 Hz 1.5 um PWM over 20 ms. The peers in
-// benchmarks/peers/tuning_peers.* use exactly these numbers.
+// in benchmarks/peers/ (run_peers.py, octave_peers.m) use exactly these numbers.
 
 #include <sloop/blocks/state_space.hpp>
 #include <sloop/blocks/static_blocks.hpp>
