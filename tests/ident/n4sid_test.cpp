@@ -33,8 +33,10 @@ TEST_CASE("noise-free SISO data are reproduced exactly", "[ident]") {
     vector<double, 4> x0;
     x0 << 1.0, -2.0, 0.5, 3.0;
     const Eigen::VectorXd y = simulate_output(truth, x0, u);
-    for (auto method : {0, 1}) {
-        const auto id = method == 0 ? n4sid<4>(u, y) : moesp<4>(u, y);
+    for (auto method : {0, 1, 2}) {  // n4sid (CVA, which falls back to MOESP's weight here), moesp, unweighted
+        const auto id = method == 0 ? n4sid<4>(u, y)
+                        : method == 1 ? moesp<4>(u, y)
+                                      : n4sid<4>(u, y, {.weighting = subspace_weighting::none});
         CAPTURE(method);
         CHECK(id.block_rows == 8);  // min(2n, n + 10) for n = 4
         // exact data: round-off level agreement (errors ~1e-12 observed)
@@ -53,26 +55,27 @@ TEST_CASE("noisy SISO data: poles, DC gain and Markov parameters within toleranc
     const double sigma = 0.05 * std::sqrt(y0.squaredNorm() / static_cast<double>(n));  // SNR 26 dB
     const Eigen::VectorXd y = y0 + white(n, 1, 12, sigma);
     const double dc = dc_gain(truth)(0, 0);
-    for (auto method : {0, 1}) {
-        const auto id = method == 0 ? n4sid<4>(u, y, {.block_rows = 10}) : moesp<4>(u, y, {.block_rows = 10});
-        CAPTURE(method, max_pole_error<4>(id.model.A, truth.A), dc_gain(id.model)(0, 0), dc,
+    for (auto w : {subspace_weighting::none, subspace_weighting::moesp, subspace_weighting::cva}) {
+        const auto id = w == subspace_weighting::moesp ? moesp<4>(u, y, {.block_rows = 10})
+                                                      : n4sid<4>(u, y, {.block_rows = 10, .weighting = w});
+        CAPTURE(static_cast<int>(w), max_pole_error<4>(id.model.A, truth.A), dc_gain(id.model)(0, 0), dc,
                 markov_error(id.model, truth, 20), fit_percent(id, u, y));
         // White output noise at 5% RMS over 4000 samples: parameter errors scale
         // like 0.05/sqrt(4000) ~ 1e-3 times a conditioning factor. Observed with
-        // this seed: MOESP poles 4e-3, Markov 2e-3, DC 2%; the unweighted N4SID
-        // projection keeps the part of the past correlated with the future
-        // input and is noisier (poles 1.8e-2, Markov 1.7e-2). Tolerances are
-        // about 3x the observed errors. The DC gain of this system is small
-        // (0.017 against Markov parameters near 1), so it is compared with the
-        // largest Markov parameter.
-        const bool mo = method == 1;
-        CHECK(max_pole_error<4>(id.model.A, truth.A) < (mo ? 0.015 : 0.05));
-        CHECK(std::abs(dc_gain(id.model)(0, 0) - dc) < (mo ? 0.002 : 0.1));
-        CHECK(markov_error(id.model, truth, 20) < (mo ? 0.01 : 0.05));
+        // this seed: MOESP poles 4e-3, Markov 2e-3, DC 2e-4; CVA alike; the
+        // unweighted N4SID projection keeps the part of the past correlated
+        // with the future input and is noisier (poles 1.8e-2, Markov 1.7e-2).
+        // Tolerances are about 3x the observed errors. The DC gain of this
+        // system is small (0.017 against Markov parameters near 1), so it is
+        // compared with the largest Markov parameter.
+        const bool plain = w == subspace_weighting::none;
+        CHECK(max_pole_error<4>(id.model.A, truth.A) < (plain ? 0.05 : 0.015));
+        CHECK(std::abs(dc_gain(id.model)(0, 0) - dc) < (plain ? 0.1 : 0.002));
+        CHECK(markov_error(id.model, truth, 20) < (plain ? 0.05 : 0.01));
         // the ideal fit is 100 (1 - 0.05) = 95: noise alone costs 5 points
         CHECK(fit_percent(id, u, y) > 94.0);
-        CHECK(fit_percent(id, u, y0) > (mo ? 99.0 : 97.0));
-        if (mo) CHECK(suggest_order(id.singular_values, 8) == 4);
+        CHECK(fit_percent(id, u, y0) > (plain ? 97.0 : 99.0));
+        if (!plain) CHECK(suggest_order(id.singular_values, 8) == 4);
     }
 }
 

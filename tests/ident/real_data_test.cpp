@@ -1,6 +1,7 @@
 // Identification of the real data sets in ../shared/data, with the fit set
 // beside Octave's n4sid (control 3.4.0, SLICOT IB01AD/BD/CD) on the same data
-// and the same order and block rows, measured with benchmarks/peers/ident_peers.m.
+// and the same order and block rows, measured by benchmarks/peers/run_peers.py
+// (part c, benchmarks/peers/octave_peers.m).
 
 #include <catch2/catch.hpp>
 
@@ -9,6 +10,7 @@
 #include <sloop/ident/n4sid.hpp>
 #include <sloop/ident/order.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 using namespace sloop;
@@ -43,11 +45,20 @@ TEST_CASE("DaISy robot arm, order 4", "[ident][real]") {
     const auto mo = moesp<4>(d.u, d.y, {.feedthrough = true});
     const double fit = fit_percent(id, d.u, d.y), fit_mo = fit_percent(mo, d.u, d.y);
     WARN("robot arm: sloop n4sid fit " << fit << " %, moesp " << fit_mo << " % (Octave n4sid 94.570, moesp -16.19)");
-    // sloop's MOESP meets Octave's N4SID; sloop's N4SID (an unweighted
-    // projection) is known to fall about 15 points short on this record, so
-    // it is held only to what it reaches (79.2 %) until it is weighted.
     CHECK(fit_mo > 94.570 - 0.5);
-    CHECK(fit > 78.0);
+    CHECK(fit > 94.570 - 0.5);
+    // The automatic weighting keeps the best of the three: its fit is the
+    // largest of the fits each weighting gets alone.
+    double best = -1e300;
+    for (auto w : {subspace_weighting::none, subspace_weighting::moesp, subspace_weighting::cva}) {
+        const auto one = n4sid<4>(d.u, d.y, {.feedthrough = true, .weighting = w});
+        CHECK(one.weighting == w);
+        best = std::max(best, fit_percent(one, d.u, d.y));
+        // the unweighted 1994 projection is the weak one here (79 %)
+        if (w == subspace_weighting::none) CHECK(fit_percent(one, d.u, d.y) > 78.0);
+    }
+    CHECK(id.weighting != subspace_weighting::automatic);
+    CHECK(fit == Approx(best).epsilon(1e-12));
 }
 
 TEST_CASE("DaISy CD player arm, two inputs and two outputs, order 8", "[ident][real][mimo]") {

@@ -12,14 +12,14 @@ namespace sloop {
 template <int Nx, int Nu = 1, int Ny = 1, class DU, class DY>
 [[nodiscard]] subspace_result<Nx, Nu, Ny> moesp(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y,
                                                  const subspace_options& options = {}) {
-    return detail::subspace_identify<Nx, Nu, Ny>(u, y, options, subspace_method::moesp, "moesp");
+    return detail::subspace_identify<Nx, Nu, Ny>(u, y, options, subspace_weighting::moesp, "moesp");
 }
 
 // From checked data; the model takes the data's sample time.
 template <int Nx, int Nu = 1, int Ny = 1>
 [[nodiscard]] subspace_result<Nx, Nu, Ny> moesp(const id_data& d, subspace_options options = {}) {
     options.dt = d.dt;
-    return detail::subspace_identify<Nx, Nu, Ny>(d.u, d.y, options, subspace_method::moesp, "moesp");
+    return detail::subspace_identify<Nx, Nu, Ny>(d.u, d.y, options, subspace_weighting::moesp, "moesp");
 }
 
 }  // namespace sloop

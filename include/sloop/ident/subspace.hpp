@@ -13,10 +13,24 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <exception>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 namespace sloop {
+
+// The weights of the projection whose SVD gives the extended observability
+// matrix (Van Overschee & De Moor's unifying theorem, Automatica 32(12), 1996;
+// MATLAB's n4sid calls the choice N4Weight). All three see the same subspace
+// on ideal data; they differ in how noise and coloured inputs bias it.
+enum class subspace_weighting {
+    none,   // the plain oblique projection of Yf along Uf on the past (W1 = W2 = I)
+    moesp,  // W2 removes the future inputs: Yf projected on the complement of Uf
+    cva,    // canonical variates: W1 = (Yf P Yf')^(-1/2) as well, P that projector
+    automatic,  // all three from one LQ factor; keep the smallest simulation error
+};
 
 struct subspace_options {
     // Block rows i of the Hankel matrix (SLICOT's NOBR, Octave's 's'); 0 takes
@@ -27,6 +41,14 @@ struct subspace_options {
     bool estimate_x0 = true;   // false: the record starts at rest, x0 = 0
     double dt = 1.0;           // sample time stored in the model
     double rcond = 0.0;        // relative rank threshold of the pseudo-inverses; 0: machine precision
+    // n4sid only (moesp always weighs as MOESP). No weighting wins on every
+    // record: on the DaISy robot arm (order 4) the plain projection gives an
+    // unstable model and CVA fits 96 %; on the P-885 piezo record the plain
+    // one fits best. automatic, the default, computes the three models from
+    // the one LQ factor and keeps the one whose simulated output is closest
+    // to the data (the criterion fit_percent reports). Where the future
+    // outputs are noise-free, CVA's weight does not exist and MOESP's is used.
+    subspace_weighting weighting = subspace_weighting::automatic;
 };
 
 template <int Nx, int Nu, int Ny>
@@ -35,9 +57,8 @@ struct subspace_result {
     vector<double, Nx> x0 = vector<double, Nx>::Zero();  // estimated initial state
     Eigen::VectorXd singular_values;                     // of the weighted projection, i*Ny of them
     int block_rows = 0;
+    subspace_weighting weighting = subspace_weighting::moesp;  // the one used (never automatic)
 };
-
-enum class subspace_method { n4sid, moesp };
 
 namespace detail {
 
@@ -74,16 +95,17 @@ inline Eigen::VectorXd channel_rms(const Eigen::MatrixXd& m, const char* who, co
 struct projection {
     Eigen::MatrixXd left;           // left singular vectors of the weighted projection
     Eigen::VectorXd singular_values;
+    Eigen::MatrixXd unweight;       // W1^-1 (empty: W1 = I); the observability matrix is W1^-1 U1 S1^(1/2)
 };
 
-// us, ys: scaled data, N x m and N x l. Rows of the Hankel matrix are ordered
-// [Uf; Up; Yp; Yf], so that the past Wp = [Up; Yp] is one contiguous block.
-// A template although only MatrixXd reaches it: the QR and the SVDs are then
-// instantiated by the translation units that identify, not by every one that
-// includes sloop.hpp (they cost the compiler tens of seconds).
+// The lower-triangular factor L of H = L Q' for the block Hankel matrix H of
+// the scaled data us (N x m), ys (N x l), rows ordered [Uf; Up; Yp; Yf] so
+// that the past Wp = [Up; Yp] is one contiguous block. Templates although
+// only MatrixXd reaches them: the QR and the SVDs are then instantiated by the
+// translation units that identify, not by every one that includes sloop.hpp
+// (they cost the compiler tens of seconds).
 template <class DU, class DY>
-projection weighted_projection(const Eigen::MatrixBase<DU>& us, const Eigen::MatrixBase<DY>& ys, int i,
-                               subspace_method method, double rcond) {
+Eigen::MatrixXd hankel_lq(const Eigen::MatrixBase<DU>& us, const Eigen::MatrixBase<DY>& ys, int i) {
     const Eigen::Index m = us.cols(), l = ys.cols();
     const Eigen::Index j = us.rows() - 2 * i + 1;
     const Eigen::Index mi = m * i, li = l * i, r = 2 * (mi + li);
@@ -98,27 +120,85 @@ projection weighted_projection(const Eigen::MatrixBase<DU>& us, const Eigen::Mat
     }
     ht /= std::sqrt(static_cast<double>(j));
     Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(ht);  // in place: the Hankel matrix can be large
-    const Eigen::MatrixXd lower =
-        qr.matrixQR().topRows(r).template triangularView<Eigen::Upper>().toDenseMatrix().transpose();
+    return qr.matrixQR().topRows(r).template triangularView<Eigen::Upper>().toDenseMatrix().transpose();
+}
+
+// The SVD of the projection weighted as asked (not automatic), from L.
+template <class DL>
+projection weighted_projection(const Eigen::MatrixBase<DL>& lower, Eigen::Index m, Eigen::Index l, int i,
+                               subspace_weighting weighting, double rcond) {
+    const Eigen::Index mi = m * i, li = l * i;
     const Eigen::Index p1 = mi, p2 = mi + li, p3 = li;
     const Eigen::MatrixXd l32 = lower.block(p1 + p2, p1, p3, p2);
-    Eigen::MatrixXd o;
-    if (method == subspace_method::moesp) {
-        o = l32;  // Yf projected on the complement of Uf, restricted to the past
-    } else {
+    Eigen::MatrixXd o, unweight;
+    if (weighting == subspace_weighting::none) {
         // Oblique projection of Yf along Uf on Wp: L32 L22^+ [L21 L22].
         Eigen::JacobiSVD<Eigen::MatrixXd> svd22(lower.block(p1, p1, p2, p2), Eigen::ComputeThinU | Eigen::ComputeThinV);
         if (rcond > 0.0) svd22.setThreshold(rcond);
         const Eigen::MatrixXd coeff = svd22.solve(l32.transpose()).transpose();  // L32 L22^+
         o = coeff * lower.block(p1, 0, p2, p1 + p2);
+    } else {
+        o = l32;  // Yf projected on the complement of Uf, restricted to the past
+        if (weighting == subspace_weighting::cva) {
+            // [L32 L33] F' = Yf P / sqrt(j): its SVD U S V' gives (Yf P Yf' / j)^(1/2) = U S U'.
+            const Eigen::MatrixXd f = lower.block(p1 + p2, p1, p3, p2 + p3);
+            Eigen::JacobiSVD<Eigen::MatrixXd> sf(f, Eigen::ComputeThinU);
+            const Eigen::VectorXd& sv = sf.singularValues();
+            if (sv(p3 - 1) > 1e-8 * sv(0)) {
+                o = sf.matrixU() * sv.cwiseInverse().asDiagonal() * sf.matrixU().transpose() * l32;
+                unweight = sf.matrixU() * sv.asDiagonal() * sf.matrixU().transpose();
+            }
+        }
     }
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(o, Eigen::ComputeThinU);
-    return {svd.matrixU(), svd.singularValues()};
+    return {svd.matrixU(), svd.singularValues(), unweight};
+}
+
+// One weighting from L to a scaled model (A, C from the shift structure;
+// B, D, x0 by least squares on the simulated output) and its mean squared
+// simulation error on the scaled data.
+template <int Nx, int Nu, int Ny>
+struct scaled_candidate {
+    matrix<double, Nx, Nx> a;
+    matrix<double, Ny, Nx> c;
+    bd_x0_estimate<Nx, Nu, Ny> e;
+    Eigen::VectorXd singular_values;
+    double error = 0.0;
+};
+
+template <int Nx, int Nu, int Ny>
+scaled_candidate<Nx, Nu, Ny> identify_weighted(const Eigen::MatrixXd& lower, const Eigen::MatrixXd& us,
+                                               const Eigen::MatrixXd& ys, int i, subspace_weighting weighting,
+                                               const subspace_options& opt, const char* who) {
+    const projection p = weighted_projection(lower, Nu, Ny, i, weighting, opt.rcond);
+    const Eigen::VectorXd& s = p.singular_values;
+    if (!(s(Nx - 1) > 1e-13 * s(0)))
+        throw std::domain_error(std::string(who) + ": the data support fewer than " + std::to_string(Nx) +
+                                " states (singular value " + std::to_string(Nx) +
+                                " is zero); the input is not exciting enough or the order is too high");
+    Eigen::MatrixXd gamma = p.left.leftCols(Nx) * s.head(Nx).cwiseSqrt().asDiagonal();
+    if (p.unweight.size() > 0) gamma = (p.unweight * gamma).eval();
+    const Eigen::Index rows = Ny * (i - 1);
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> shift(gamma.topRows(rows));
+    scaled_candidate<Nx, Nu, Ny> r;
+    r.a = shift.solve(gamma.bottomRows(rows));
+    r.c = gamma.topRows(Ny);
+    r.e = estimate_bd_x0<Nx, Nu, Ny>(r.a, r.c, us, ys, opt.feedthrough, opt.estimate_x0);
+    r.singular_values = s;
+    vector<double, Nx> x = r.e.x0;
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < us.rows(); ++k) {
+        const vector<double, Nu> uk = us.row(k).transpose();
+        sum += (ys.row(k).transpose() - r.c * x - r.e.D * uk).squaredNorm();
+        x = (r.a * x + r.e.B * uk).eval();
+    }
+    r.error = std::isfinite(sum) ? sum / static_cast<double>(us.rows()) : std::numeric_limits<double>::infinity();
+    return r;
 }
 
 template <int Nx, int Nu, int Ny, class DU, class DY>
 subspace_result<Nx, Nu, Ny> subspace_identify(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y,
-                                              const subspace_options& opt, subspace_method method,
+                                              const subspace_options& opt, subspace_weighting weighting,
                                               const char* who) {
     static_assert(Nx > 0 && Nu > 0 && Ny > 0, "the model order and the channel counts must be positive");
     static_assert(DU::ColsAtCompileTime == Eigen::Dynamic || DU::ColsAtCompileTime == Nu,
@@ -138,18 +218,32 @@ subspace_result<Nx, Nu, Ny> subspace_identify(const Eigen::MatrixBase<DU>& u, co
     const Eigen::MatrixXd us = ud * su.cwiseInverse().asDiagonal();
     const Eigen::MatrixXd ys = yd * sy.cwiseInverse().asDiagonal();
 
-    const projection p = weighted_projection(us, ys, i, method, opt.rcond);
-    const Eigen::VectorXd& s = p.singular_values;
-    if (!(s(Nx - 1) > 1e-13 * s(0)))
-        throw std::domain_error(std::string(who) + ": the data support fewer than " + std::to_string(Nx) +
-                                " states (singular value " + std::to_string(Nx) +
-                                " is zero); the input is not exciting enough or the order is too high");
-    const Eigen::MatrixXd gamma = p.left.leftCols(Nx) * s.head(Nx).cwiseSqrt().asDiagonal();
-    const Eigen::Index rows = Ny * (i - 1);
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> shift(gamma.topRows(rows));
-    const matrix<double, Nx, Nx> a = shift.solve(gamma.bottomRows(rows));
-    const matrix<double, Ny, Nx> cs = gamma.topRows(Ny);
-    const auto e = estimate_bd_x0<Nx, Nu, Ny>(a, cs, us, ys, opt.feedthrough, opt.estimate_x0);
+    const Eigen::MatrixXd lower = hankel_lq(us, ys, i);
+    subspace_weighting used = weighting;
+    std::optional<scaled_candidate<Nx, Nu, Ny>> best;
+    if (weighting != subspace_weighting::automatic) {
+        best = identify_weighted<Nx, Nu, Ny>(lower, us, ys, i, weighting, opt, who);
+    } else {
+        // A weighting that fails (too few states supported, a model that
+        // overflows over the record) drops out; if all fail, the first error is reported.
+        std::exception_ptr first_error;
+        for (auto w : {subspace_weighting::moesp, subspace_weighting::cva, subspace_weighting::none}) {
+            try {
+                auto c = identify_weighted<Nx, Nu, Ny>(lower, us, ys, i, w, opt, who);
+                if (!best || c.error < best->error) {
+                    best = std::move(c);
+                    used = w;
+                }
+            } catch (const std::exception&) {
+                if (!first_error) first_error = std::current_exception();
+            }
+        }
+        if (!best) std::rethrow_exception(first_error);
+    }
+    const matrix<double, Nx, Nx>& a = best->a;
+    const matrix<double, Ny, Nx>& cs = best->c;
+    const auto& e = best->e;
+    const Eigen::VectorXd& s = best->singular_values;
 
     subspace_result<Nx, Nu, Ny> r;
     r.model.A = a;
@@ -160,6 +254,7 @@ subspace_result<Nx, Nu, Ny> subspace_identify(const Eigen::MatrixBase<DU>& u, co
     r.x0 = e.x0;
     r.singular_values = s;
     r.block_rows = i;
+    r.weighting = used;
     return r;
 }
 
@@ -172,7 +267,9 @@ subspace_result<Nx, Nu, Ny> subspace_identify(const Eigen::MatrixBase<DU>& u, co
 template <class DU, class DY>
 [[nodiscard]] Eigen::VectorXd subspace_singular_values(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y,
                                                        subspace_options opt = {},
-                                                       subspace_method method = subspace_method::moesp) {
+                                                       subspace_weighting weighting = subspace_weighting::moesp) {
+    if (weighting == subspace_weighting::automatic)
+        throw std::invalid_argument("subspace_singular_values: choose one weighting (automatic picks by a model's fit)");
     detail::check_io(u, y, 2, "subspace_singular_values");
     const int cap = detail::max_block_rows(u.rows(), u.cols(), y.cols());
     if (opt.block_rows == 0) opt.block_rows = std::min(15, cap);
@@ -180,7 +277,8 @@ template <class DU, class DY>
     const Eigen::MatrixXd ud = u.template cast<double>(), yd = y.template cast<double>();
     const Eigen::MatrixXd us = ud * detail::channel_rms(ud, "subspace_singular_values", "input").cwiseInverse().asDiagonal();
     const Eigen::MatrixXd ys = yd * detail::channel_rms(yd, "subspace_singular_values", "output").cwiseInverse().asDiagonal();
-    return detail::weighted_projection(us, ys, i, method, opt.rcond).singular_values;
+    return detail::weighted_projection(detail::hankel_lq(us, ys, i), us.cols(), ys.cols(), i, weighting, opt.rcond)
+        .singular_values;
 }
 
 }  // namespace sloop
