@@ -74,9 +74,16 @@ template <int Nx, int Nu, int Ny, class DU, class DY>
     Eigen::VectorXd rhs(n * Ny);
     for (Eigen::Index k = 0; k < n; ++k)
         for (int r = 0; r < Ny; ++r) rhs(k * Ny + r) = y(k, r);
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(phi);
+    // phi = Q R by blocked Householder QR (phi is tall: N Ny rows, a few
+    // dozen columns), then the rank-revealing minimum-norm solve on the small
+    // R: the same solution as a complete orthogonal decomposition of phi,
+    // whose column pivoting cannot be blocked and cost three times as much.
+    Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(phi);  // in place
+    const Eigen::VectorXd qtb = (qr.householderQ().transpose() * rhs).head(np);
+    const Eigen::MatrixXd r = qr.matrixQR().topRows(np).template triangularView<Eigen::Upper>();
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(r);
     cod.setThreshold(1e-12);
-    const Eigen::VectorXd theta = cod.solve(rhs).cwiseQuotient(scale);
+    const Eigen::VectorXd theta = cod.solve(qtb).cwiseQuotient(scale);
 
     bd_x0_estimate<Nx, Nu, Ny> e;
     if (estimate_x0) e.x0 = theta.head(Nx);
