@@ -82,8 +82,8 @@ int main(int argc, char** argv) try {
     // [end]
 
     // [identify]
-    // 20 block rows span 0.1 s of the record; the default for order 2 (4
-    // rows, 20 ms) is too short for this slow response.
+    // 20 block rows span 0.1 s of the record, 2.4 time constants of the
+    // slow pole; the default for order 2 (4 rows, 20 ms) validates about as well.
     const subspace_options opt{.block_rows = 20};
     const auto first = n4sid<1>(est, opt);
     const auto id = n4sid<2>(est, opt);

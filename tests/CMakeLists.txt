@@ -83,3 +83,10 @@ if(TARGET sloop_paper_reproduction)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/main_job_report
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/main_job/check_report.cmake)
 endif()
+
+# The tutorial's code blocks are the program's code (scripts/tutorial-snippets).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "docs: tutorial code blocks match examples/tutorial.cpp"
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/tutorial-snippets --check)
+endif()
