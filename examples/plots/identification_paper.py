@@ -28,7 +28,7 @@ ref = col("refined_m", 1e6)
 
 fig, ax = plt.subplots(figsize=(7.5, 4.2))
 ax.plot(t, meas, color="0.6", lw=0.6, label="measured (simulated plant + hysteresis + noise)")
-ax.plot(t, n4, "C0--", lw=1.2, label="MOESP order 2")
+ax.plot(t, n4, "C0--", lw=1.2, label="N4SID order 2 (automatic weighting: MOESP)")
 ax.plot(t, ref, "C3", lw=1.0, label="MOESP + simulation-error refinement")
 ax.set_xlabel("time [ms]")
 ax.set_ylabel("displacement X [µm]")
