@@ -2,7 +2,9 @@
 find_package(benchmark REQUIRED)
 # The peers' BLAS (OpenBLAS under Octave and NumPy) picks the CPU's vector
 # instructions at run time; a header-only library gets them only from its
-# user's flags. SLOOP_BENCH_NATIVE=ON builds the benchmarks for this CPU.
+# user's flags. SLOOP_BENCH_NATIVE=ON builds the benchmarks for this CPU,
+# with -ffp-contract=off: FMA contraction of the hand-written baselines
+# would move the saturation's switching by a sample and J by 2e-5.
 option(SLOOP_BENCH_NATIVE "Build the benchmarks with -march=native" OFF)
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native SLOOP_HAVE_MARCH_NATIVE)
@@ -13,6 +15,6 @@ foreach(src IN LISTS SLOOP_BENCHES)
   target_link_libraries(sloop_${name} PRIVATE sloop::sloop benchmark::benchmark_main)
   target_compile_definitions(sloop_${name} PRIVATE SLOOP_DATA_DIR="${SLOOP_DATA_DIR}")
   if(SLOOP_BENCH_NATIVE AND SLOOP_HAVE_MARCH_NATIVE)
-    target_compile_options(sloop_${name} PRIVATE -march=native)
+    target_compile_options(sloop_${name} PRIVATE -march=native -ffp-contract=off)
   endif()
 endforeach()
