@@ -30,6 +30,19 @@ def save(fig, path):
     plt.close(fig)
 
 
+def measured_vs_model(x, measured_m, model_m, xlabel, model_label, title, legend_at, path, size=(8, 4)):
+    """Measured and model displacement (m, drawn in um) against x: Fig. 7 and 8."""
+    fig, ax = plt.subplots(figsize=size, constrained_layout=True)
+    ax.plot(x, 1e6 * measured_m, color="tab:blue", lw=1.0, label="measured")
+    ax.plot(x, 1e6 * model_m, color="tab:red", lw=1.0, ls="--", label=model_label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("displacement [µm]")
+    ax.set_title(title)
+    ax.legend(loc=legend_at, fontsize=9)
+    ax.grid(alpha=0.3)
+    save(fig, path)
+
+
 def experiment(folder):
     d = read(folder / "experiment.csv")
     t = 1e3 * d["t_s"]
@@ -46,26 +59,12 @@ def experiment(folder):
     ax.grid(alpha=0.3)
     save(fig, folder / "fig06_experiment.png")
 
-    fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
-    ax.plot(t, 1e6 * d["measured_m"], color="tab:blue", lw=1.0, label="measured")
-    ax.plot(t, 1e6 * d["model_m"], color="tab:red", lw=1.0, ls="--", label="identified linear model")
-    ax.set_xlabel("time [ms]")
-    ax.set_ylabel("displacement [µm]")
-    ax.set_title("Fig. 7: measured and model displacement")
-    ax.legend(loc="upper right", fontsize=9)
-    ax.grid(alpha=0.3)
-    save(fig, folder / "fig07_model_vs_measured.png")
-
-    fig, ax = plt.subplots(figsize=(6, 5), constrained_layout=True)
-    n = len(t) // 3  # skip the first period's start-up
-    ax.plot(d["voltage_V"][n:], 1e6 * d["measured_m"][n:], color="tab:blue", lw=1.0, label="measured")
-    ax.plot(d["voltage_V"][n:], 1e6 * d["model_m"][n:], color="tab:red", lw=1.0, ls="--", label="linear model")
-    ax.set_xlabel("input voltage [V]")
-    ax.set_ylabel("displacement [µm]")
-    ax.set_title("Fig. 8: voltage against displacement")
-    ax.legend(loc="upper left", fontsize=9)
-    ax.grid(alpha=0.3)
-    save(fig, folder / "fig08_hysteresis.png")
+    n = len(t) // 3  # Fig. 8 skips the first period's start-up
+    measured_vs_model(t, d["measured_m"], d["model_m"], "time [ms]", "identified linear model",
+                      "Fig. 7: measured and model displacement", "upper right", folder / "fig07_model_vs_measured.png")
+    measured_vs_model(d["voltage_V"][n:], d["measured_m"][n:], d["model_m"][n:], "input voltage [V]", "linear model",
+                      "Fig. 8: voltage against displacement", "upper left", folder / "fig08_hysteresis.png",
+                      size=(6, 5))
 
 
 def stability_maps(folder):
