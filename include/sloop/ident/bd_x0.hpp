@@ -80,8 +80,8 @@ template <int Nx, int Nu, int Ny, class DU, class DY>
     // whose column pivoting cannot be blocked and cost three times as much.
     Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(phi);  // in place
     const Eigen::VectorXd qtb = (qr.householderQ().transpose() * rhs).head(np);
-    const Eigen::MatrixXd r = qr.matrixQR().topRows(np).template triangularView<Eigen::Upper>();
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(r);
+    const Eigen::MatrixXd rfac = qr.matrixQR().topRows(np).template triangularView<Eigen::Upper>();
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(rfac);
     cod.setThreshold(1e-12);
     const Eigen::VectorXd theta = cod.solve(qtb).cwiseQuotient(scale);
 

@@ -8,6 +8,7 @@
 #include <sloop/blocks/state_space.hpp>
 #include <sloop/ident/bd_x0.hpp>
 #include <sloop/ident/data.hpp>
+#include <sloop/ident/fit.hpp>
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -18,6 +19,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace sloop {
 
@@ -31,6 +33,16 @@ enum class subspace_weighting {
     cva,    // canonical variates: W1 = (Yf P Yf')^(-1/2) as well, P that projector
     automatic,  // all three from one LQ factor; keep the smallest simulation error
 };
+
+[[nodiscard]] constexpr std::string_view to_string(subspace_weighting w) {
+    switch (w) {
+        case subspace_weighting::none: return "none";
+        case subspace_weighting::moesp: return "moesp";
+        case subspace_weighting::cva: return "cva";
+        case subspace_weighting::automatic: return "automatic";
+    }
+    return "unknown";
+}
 
 struct subspace_options {
     // Block rows i of the Hankel matrix (SLICOT's NOBR, Octave's 's'); 0 takes
@@ -187,13 +199,12 @@ scaled_candidate<Nx, Nu, Ny> identify_weighted(const Eigen::MatrixXd& lower, con
     r.c = gamma.topRows(Ny);
     r.e = estimate_bd_x0<Nx, Nu, Ny>(r.a, r.c, us, ys, opt.feedthrough, opt.estimate_x0);
     r.singular_values = s;
-    vector<double, Nx> x = r.e.x0;
-    double sum = 0.0;
-    for (Eigen::Index k = 0; k < us.rows(); ++k) {
-        const vector<double, Nu> uk = us.row(k).transpose();
-        sum += (ys.row(k).transpose() - r.c * x - r.e.D * uk).squaredNorm();
-        x = (r.a * x + r.e.B * uk).eval();
-    }
+    discrete_state_space<double, Nx, Nu, Ny> scaled;
+    scaled.A = r.a;
+    scaled.B = r.e.B;
+    scaled.C = r.c;
+    scaled.D = r.e.D;
+    const double sum = (ys - simulate_output(scaled, r.e.x0, us)).squaredNorm();
     r.error = std::isfinite(sum) ? sum / static_cast<double>(us.rows()) : std::numeric_limits<double>::infinity();
     return r;
 }
