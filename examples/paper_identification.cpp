@@ -86,7 +86,9 @@ void real_data(const std::string& rel, int nu) {
         const int i = rel.find("ib01") != std::string::npos ? 15 : 0;
         const auto id = n4sid<4>(d, {.block_rows = i, .feedthrough = true});
         std::printf("  order suggested by the singular values: %d\n", suggest_order(id.singular_values, 10));
-        report("n4sid order 4", id.model, id.x0);
+        report(("n4sid order 4 (" + std::string(to_string(id.weighting)) + ")").c_str(), id.model, id.x0);
+        const auto plain = n4sid<4>(d, {.block_rows = i, .feedthrough = true, .weighting = subspace_weighting::none});
+        report("n4sid order 4 (none)", plain.model, plain.x0);
         const auto mo = moesp<4>(d, {.block_rows = i, .feedthrough = true});
         report("moesp order 4", mo.model, mo.x0);
         const auto rf = refine(id, d.u, d.y);
@@ -94,7 +96,9 @@ void real_data(const std::string& rel, int nu) {
     } else {
         const auto id = n4sid<8, 2, 2>(d, {.feedthrough = true});
         std::printf("  order suggested by the singular values: %d\n", suggest_order(id.singular_values, 12));
-        report("n4sid order 8", id.model, id.x0);
+        report(("n4sid order 8 (" + std::string(to_string(id.weighting)) + ")").c_str(), id.model, id.x0);
+        const auto plain = n4sid<8, 2, 2>(d, {.feedthrough = true, .weighting = subspace_weighting::none});
+        report("n4sid order 8 (none)", plain.model, plain.x0);
         const auto mo = moesp<8, 2, 2>(d, {.feedthrough = true});
         report("moesp order 8", mo.model, mo.x0);
     }
@@ -121,6 +125,10 @@ int main(int argc, char** argv) {
     const subspace_options opt{.block_rows = 30, .dt = dt};
     const auto lin = n4sid<2>(u, y_lin, opt);
     print_discrete("n4sid, linear plant", lin.model, fit_percent(lin, u, y_lin));
+    subspace_options plain_opt = opt;
+    plain_opt.weighting = subspace_weighting::none;
+    const auto lin_plain = n4sid<2>(u, y_lin, plain_opt);
+    print_discrete("n4sid (none), linear plant", lin_plain.model, fit_percent(lin_plain, u, y_lin));
     const auto lin_mo = moesp<2>(u, y_lin, opt);
     print_discrete("moesp, linear plant", lin_mo.model, fit_percent(lin_mo, u, y_lin));
     const auto lin_rf = refine(lin_mo, u, y_lin);
@@ -128,6 +136,8 @@ int main(int argc, char** argv) {
 
     const auto id = n4sid<2>(u, y, opt);
     print_discrete("n4sid, with hysteresis", id.model, fit_percent(id, u, y));
+    std::printf("%-28s   n4sid kept the %s weighting (linear plant: %s)\n", "",
+                std::string(to_string(id.weighting)).c_str(), std::string(to_string(lin.weighting)).c_str());
     const auto mo = moesp<2>(u, y, opt);
     print_discrete("moesp, with hysteresis", mo.model, fit_percent(mo, u, y));
     const auto rf = refine(mo, u, y);
