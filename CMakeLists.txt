@@ -14,8 +14,8 @@ option(SLOOP_BUILD_TESTS "Build the sloop tests" ${SLOOP_TOP_LEVEL})
 option(SLOOP_BUILD_EXAMPLES "Build the sloop examples" ${SLOOP_TOP_LEVEL})
 option(SLOOP_BUILD_BENCHMARKS "Build the sloop benchmarks" ${SLOOP_TOP_LEVEL})
 option(SLOOP_INSTALL "Generate the install target" ${SLOOP_TOP_LEVEL})
-set(SLOOP_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
-    "Folder of the real data sets (tests that need it skip when it is missing)")
+set(SLOOP_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH
+    "Folder of the real data sets (shipped in data/, see data/README.md)")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(GNUInstallDirs)

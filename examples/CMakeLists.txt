@@ -19,12 +19,11 @@ foreach(src IN LISTS SLOOP_EXAMPLES)
 endforeach()
 
 # The tutorial (docs/tutorial.md) runs on the real piezo record: it must
-# print its checks as PASS, and it skips where the data folder is missing.
+# print its checks as PASS (the record ships in data/; a missing file is an error).
 if(SLOOP_BUILD_TESTS AND TARGET sloop_tutorial)
   enable_testing()
   add_test(NAME "example: tutorial, data to a tuned loop" COMMAND sloop_tutorial)
   set_tests_properties("example: tutorial, data to a tuned loop" PROPERTIES
     PASS_REGULAR_EXPRESSION "checks: validation fit >= 90 % PASS, order 2 >= order 1 \\+ 2 points PASS, tuning PASS"
-    SKIP_REGULAR_EXPRESSION "SKIPPED:"
     TIMEOUT 120)
 endif()

@@ -10,6 +10,8 @@
 #include <sloop/io/csv.hpp>
 #include <sloop/sim/response.hpp>
 
+#include "common/data_files.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -45,14 +47,12 @@ bouc_wen_oscillator<T> model_from(const vector<T, 7>& scaled, const vector<doubl
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string dir = SLOOP_DATA_DIR;
+    const std::string dir = paper::data_dir(argc, argv);
     std::string csv_out;
-    for (int i = 1; i + 1 < argc; ++i) {
-        if (std::string(argv[i]) == "--data") dir = argv[i + 1];
+    for (int i = 1; i + 1 < argc; ++i)
         if (std::string(argv[i]) == "--csv") csv_out = argv[i + 1];
-    }
-    const table test = read_csv(dir + "/boucwen/test_multisine.csv");
-    const table train = read_csv(dir + "/boucwen/train_multisine.csv");
+    const table test = read_csv(paper::require_data_file(dir, "boucwen/test_multisine.csv", "sloop_boucwen_benchmark"));
+    const table train = read_csv(paper::require_data_file(dir, "boucwen/train_multisine.csv", "sloop_boucwen_benchmark"));
     const Eigen::VectorXd u_test = test.vector_of("u");
     const Eigen::VectorXd y_test = test.vector_of("y");
     const Eigen::VectorXd u_all = train.vector_of("u");

@@ -4,9 +4,9 @@
 // measured at 1 MHz with sensor noise, and a second-order model is identified
 // by N4SID and MOESP, refined by the simulation-error fit (BFGS, dual-number gradients)
 // and converted to continuous time to be set beside Table 1. Then the same
-// workflow on the real data sets of ../shared/data.
+// workflow on the real data sets shipped in data/.
 //
-// Usage: sloop_paper_identification [output.csv]   (default identification_paper.csv)
+// Usage: sloop_paper_identification [output.csv] [--data DIR]   (default identification_paper.csv)
 // Plot:  python3 examples/plots/identification_paper.py output.csv docs/figures
 
 #include <sloop/hysteresis/prandtl_ishlinskii.hpp>
@@ -20,12 +20,14 @@
 #include <sloop/reference/references.hpp>
 #include <sloop/sim/discretize.hpp>
 
+#include "common/data_files.hpp"
 #include "common/experiment.hpp"
 
 #include <Eigen/Eigenvalues>
 
+#include <cmath>
 #include <cstdio>
-#include <filesystem>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -37,9 +39,12 @@ using plant2 = state_space<double, 2, 1, 1>;
 using paper::describe;
 using summary = paper::model_summary;
 
+// A NaN fit marks a row without one (the paper's own Table 1): printed as "-".
 void print_row(const char* name, const summary& s, double fit) {
-    std::printf("%-28s %10.1f %12.1f %10.1f %12.4e %9.3g %11.3f %9.2f\n", name, s.p1.real(), s.p2.real(), s.zero,
-                s.dc_gain, s.form.A(1, 0), s.form.A(1, 1), fit);
+    char fit_text[32] = "-";
+    if (std::isfinite(fit)) std::snprintf(fit_text, sizeof fit_text, "%.2f", fit);
+    std::printf("%-28s %10.1f %12.1f %10.1f %12.4e %9.3g %11.3f %9s\n", name, s.p1.real(), s.p2.real(), s.zero,
+                s.dc_gain, s.form.A(1, 0), s.form.A(1, 1), fit_text);
     std::printf("%-28s   A = [0 1; %.5g %.5g], B = [%.5g; %.5g], C = [%.3g %.3g]%s\n", "", s.form.A(1, 0),
                 s.form.A(1, 1), s.form.B(0), s.form.B(1), s.form.C(0), s.form.C(1),
                 s.p1.imag() != 0.0 ? "  (complex pair)" : "");
@@ -64,12 +69,8 @@ void header() {
     std::printf("%-28s %10s %12s %10s %12s %9s %11s %9s\n", "", "[rad/s]", "[rad/s]", "[rad/s]", "[m/V]", "", "", "");
 }
 
-void real_data(const std::string& rel, int nu) {
-    const std::string path = std::string(SLOOP_DATA_DIR) + "/" + rel;
-    if (!std::filesystem::exists(path)) {
-        std::printf("SKIPPED: %s not found\n", path.c_str());
-        return;
-    }
+void real_data(const std::string& dir, const std::string& rel, int nu) {
+    const std::string path = paper::require_data_file(dir, rel, "sloop_paper_identification");
     const table t = read_csv(path);
     std::vector<std::string> in, out;
     for (std::size_t j = 0; j < t.names.size(); ++j) (static_cast<int>(j) < nu ? in : out).push_back(t.names[j]);
@@ -107,7 +108,8 @@ void real_data(const std::string& rel, int nu) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const std::string csv = argc > 1 ? argv[1] : "identification_paper.csv";
+    const std::string csv = argc > 1 && std::string(argv[1]) != "--data" ? argv[1] : "identification_paper.csv";
+    const std::string data = paper::data_dir(argc, argv);
     const double dt = 1e-6;  // 1 MHz: the fast pole -56674 rad/s moves z by 5.5% per sample
     const paper::experiment_record rec = paper::triangle_experiment(dt, 3);
     const int n = static_cast<int>(rec.voltage.size());  // three periods of the 100 Hz triangle
@@ -118,7 +120,7 @@ int main(int argc, char** argv) {
 
     std::printf("Paper experiment: 90 V 100 Hz triangle, Table 1 plant, 1 MHz, 2 nm noise, %d samples\n\n", n);
     header();
-    print_row("Table 1 (paper)", describe(paper::plant()), NAN);
+    print_row("Table 1 (paper)", describe(paper::plant()), std::numeric_limits<double>::quiet_NaN());
 
     // Without hysteresis first: the method must give Table 1 back.
     // 30 block rows span 30 us, about two time constants of the fast pole.
@@ -158,8 +160,8 @@ int main(int argc, char** argv) {
               {tc, col(u), col(y), col(y_clean), col(yhat_n4), col(yhat)});
     std::printf("wrote %s\n\nReal data sets\n", csv.c_str());
 
-    real_data("slicot/ib01_example.csv", 1);
-    real_data("daisy/robot_arm.csv", 1);
-    real_data("daisy/cd_player_arm.csv", 2);
+    real_data(data, "slicot/ib01_example.csv", 1);
+    real_data(data, "daisy/robot_arm.csv", 1);
+    real_data(data, "daisy/cd_player_arm.csv", 2);
     return 0;
 }

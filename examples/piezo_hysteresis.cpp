@@ -2,7 +2,7 @@
 // DiscreteBacklashOperator): Prandtl-Ishlinskii, Maxwell-slip and Bouc-Wen
 // models fitted on the first half of a 1 Hz sine record, validated on the
 // second half, beside an affine model y = a v + b. Fit is the NRMSE of
-// shared/data/README.md; each model runs over the whole record so that its
+// data/README.md; each model runs over the whole record so that its
 // memory on the validation half comes from the measured history.
 //
 //   sloop_piezo_hysteresis [--data DIR] [--csv FILE]
@@ -11,6 +11,8 @@
 #include <sloop/hysteresis/fit_operators.hpp>
 #include <sloop/hysteresis/grey_box_fit.hpp>
 #include <sloop/io/csv.hpp>
+
+#include "common/data_files.hpp"
 
 #include <Eigen/QR>
 
@@ -32,13 +34,11 @@ bouc_wen_hysteresis<T> bouc_wen_from(const vector<T, 5>& p, double v0) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    std::string dir = SLOOP_DATA_DIR;
+    const std::string dir = paper::data_dir(argc, argv);
     std::string csv_out;
-    for (int i = 1; i + 1 < argc; ++i) {
-        if (std::string(argv[i]) == "--data") dir = argv[i + 1];
+    for (int i = 1; i + 1 < argc; ++i)
         if (std::string(argv[i]) == "--csv") csv_out = argv[i + 1];
-    }
-    const table data = read_csv(dir + "/piezo/p885_sine_1hz.csv");
+    const table data = read_csv(paper::require_data_file(dir, "piezo/p885_sine_1hz.csv", "sloop_piezo_hysteresis"));
     const Eigen::VectorXd v = data.vector_of("voltage_V");
     const Eigen::VectorXd sensor = data.vector_of("sensor");
     const Eigen::Index n = v.size();

@@ -5,7 +5,7 @@
 // and simulate the tuned loop. docs/tutorial.md walks through it piece by
 // piece; every number there is printed here.
 //
-//   sloop_tutorial [DATA_DIR]      (default: SLOOP_DATA_DIR, ../shared/data)
+//   sloop_tutorial [DATA_DIR]      (default: SLOOP_DATA_DIR, the repository's data/)
 
 #include <sloop/sloop.hpp>
 
@@ -51,9 +51,10 @@ int main(int argc, char** argv) try {
     // [load]
     const std::string dir = argc > 1 ? argv[1] : SLOOP_DATA_DIR;
     const std::string file = dir + "/piezo/p885_feedforward_test.csv";
-    if (!std::filesystem::exists(file)) {
-        std::printf("SKIPPED: %s not found (pass the data folder as the first argument)\n", file.c_str());
-        return 0;
+    if (!std::filesystem::is_regular_file(file)) {
+        std::fprintf(stderr, "sloop_tutorial: data file '%s' not found (the repository ships it in data/; "
+                     "pass the data folder as the first argument)\n", file.c_str());
+        return 2;
     }
     const double dt = 0.005;  // the record's 200 Hz
     id_data all = read_id_data(file, {"voltage_V"}, {"sensor"}, dt);

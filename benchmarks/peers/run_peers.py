@@ -5,7 +5,7 @@
      converter, 0..180 V, 100 Hz 1.5 um PWM, 20 000 steps.
   b) Scenario B tuned by Nelder-Mead (benchmarks/tune/): same start, cost,
      scaled space, normalisation and fminsearch rules.
-  c) n4sid on the real data sets in ../shared/data (Octave: SLICOT).
+  c) n4sid on the real data sets in data/ (Octave: SLICOT).
 
 sloop times come from the Google Benchmark programs (5 repetitions, median
 CPU time); the peers time themselves (median CPU time of several runs). The
@@ -460,7 +460,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("build", help="build directory of the bench preset (e.g. build/bench)")
     ap.add_argument("--markdown", help="also write the tables to this file")
-    ap.add_argument("--data", default=os.path.normpath(os.path.join(ROOT, "..", "shared", "data")))
+    ap.add_argument("--data", default=os.path.join(ROOT, "data"))
     ap.add_argument("--parts", default="ise,tune,ident")
     ap.add_argument("--ise-reps", type=int, default=5)
     ap.add_argument("--tune-reps", type=int, default=3)
