@@ -1,5 +1,6 @@
 #pragma once
-// Everything sloop offers, in one include.
+// Everything sloop offers, in one include (the optimizers' test problems,
+// optim/test_problems.hpp, are for tests and benchmarks and stay out).
 
 #include <sloop/core/types.hpp>
 #include <sloop/core/concepts.hpp>
@@ -36,7 +37,6 @@
 #include <sloop/optim/line_search.hpp>
 #include <sloop/optim/nelder_mead.hpp>
 #include <sloop/optim/bfgs.hpp>
-#include <sloop/optim/test_problems.hpp>
 #include <sloop/tune/gain_scaling.hpp>
 #include <sloop/tune/sampled_stability.hpp>
 #include <sloop/tune/tune.hpp>
