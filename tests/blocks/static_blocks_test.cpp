@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 
 using namespace sloop;
 using v1 = vector<double, 1>;
@@ -39,4 +40,27 @@ TEST_CASE("series of gains is linear and multiplies", "[blocks]") {
 TEST_CASE("saturation with crossed limits is an error", "[blocks][errors]") {
     const saturation<double> s{1.0, -1.0};
     CHECK_THROWS_WITH(s.input_limits(), Catch::Contains("lower limit"));
+}
+
+TEST_CASE("gain and saturation validate their parameters", "[blocks][errors]") {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    CHECK_NOTHROW(gain<double>{-2.5}.validate());
+    CHECK_THROWS_WITH(gain<double>{inf}.validate(), "gain: factor = inf, expected a finite value");
+    CHECK_THROWS_WITH(gain<double>{nan}.validate(), Catch::StartsWith("gain: factor = nan"));
+    CHECK_NOTHROW(saturation<double>{}.validate());  // (-inf, +inf): no limit
+    CHECK_NOTHROW((saturation<double>{0.0, 0.0}.validate()));
+    CHECK_THROWS_WITH((saturation<double>{1.0, -1.0}.validate()),
+                      "saturation: lower = 1, expected a lower limit <= upper = -1");
+    CHECK_THROWS_WITH((saturation<double>{nan, 1.0}.validate()), Catch::StartsWith("saturation: lower = nan"));
+    CHECK_THROWS_WITH((saturation<double>{0.0, nan}.validate()), Catch::StartsWith("saturation: upper = nan"));
+    // Limits that clamp every command to an infinity.
+    CHECK_THROWS_AS((saturation<double>{inf, inf}.validate()), std::invalid_argument);
+    CHECK_THROWS_AS((saturation<double>{-inf, -inf}.validate()), std::invalid_argument);
+    // A series checks both of its blocks.
+    CHECK_THROWS_WITH(series(gain<double>{inf}, saturation<double>{0.0, 180.0}).validate(),
+                      Catch::StartsWith("gain: factor = inf"));
+    CHECK_THROWS_WITH(series(gain<double>{2.0}, saturation<double>{180.0, 0.0}).validate(),
+                      Catch::StartsWith("saturation: lower = 180"));
+    CHECK_THROWS_AS(series(gain<double>{2.0}, saturation<double>{180.0, 0.0}).input_limits(), std::invalid_argument);
 }

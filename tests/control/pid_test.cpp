@@ -116,3 +116,64 @@ TEST_CASE("pid runs on float and keeps its parameters through cast", "[pid]") {
     const float u = f.step(st, vector<float, 1>::Constant(1.0f), vector<float, 1>::Zero(), 0.125f, {})(0);
     CHECK(u == Approx(1.5 + 0.25 / 0.25));
 }
+
+TEST_CASE("pid validates every parameter once, with a message naming it", "[pid][errors]") {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    const pid<double> good{.kp = 1.0, .ki = 2.0, .kd = 0.5, .tf = 1e-3};
+    CHECK_NOTHROW(good.validate());
+    CHECK_NOTHROW(pid<double>{.kp = -3.0, .ki = -1.0, .kd = -0.1}.validate());  // negative gains are legal
+    // The cases: each used to give a finite cost.
+    auto c = good;
+    c.tf = -1e-6;
+    CHECK_THROWS_WITH(c.validate(),
+                      "pid: tf = -1e-06, expected a finite value >= 0 (the derivative filter time constant)");
+    c = good;
+    c.tracking_time = nan;
+    CHECK_THROWS_WITH(c.validate(), Catch::StartsWith("pid: tracking_time = nan, expected a finite value >= 0"));
+    c = good;
+    c.windup = static_cast<anti_windup>(7);
+    CHECK_THROWS_WITH(c.validate(),
+                      "pid: windup = 7, expected anti_windup::none, clamping or back_calculation");
+    c = good;
+    c.derivative = static_cast<derivative_on>(-1);
+    CHECK_THROWS_WITH(c.validate(), Catch::StartsWith("pid: derivative = -1, expected derivative_on::error"));
+    c = good;
+    c.kp = inf;
+    CHECK_THROWS_WITH(c.validate(), "pid: kp = inf, expected a finite value (the proportional gain)");
+    c = good;
+    c.ki = -inf;
+    CHECK_THROWS_WITH(c.validate(), Catch::StartsWith("pid: ki = -inf"));
+    c = good;
+    c.kd = nan;
+    CHECK_THROWS_WITH(c.validate(), Catch::StartsWith("pid: kd = nan"));
+    c = good;
+    c.tf = inf;
+    CHECK_THROWS_AS(c.validate(), std::invalid_argument);
+    c = good;
+    c.tracking_time = -0.5;
+    CHECK_THROWS_AS(c.validate(), std::invalid_argument);
+    // On another scalar the checks read the value.
+    auto f = good.cast<float>();
+    f.tf = -1.0f;
+    CHECK_THROWS_WITH(f.validate(), Catch::StartsWith("pid: tf = -1,"));
+}
+
+TEST_CASE("back-calculation picks a positive tracking time for gains of mixed sign", "[pid][anti_windup]") {
+    // kp > 0, ki > 0, kd < 0: Ti Td = kd / ki < 0, whose square root was NaN
+    // and made the integrator (and the cost) NaN. The magnitudes are used.
+    pid<double> c{.kp = 2.0, .ki = 4.0, .kd = -0.125};
+    CHECK(c.effective_tracking_time(1e-3) == Approx(std::sqrt(0.125 / 4.0)));
+    c.kd = 0.0;
+    c.kp = -2.0;  // Ti = kp / ki < 0
+    CHECK(c.effective_tracking_time(1e-3) == Approx(0.5));
+    c.windup = anti_windup::back_calculation;
+    limits<double, 1> range;
+    range.lower = s(-1.0);
+    range.upper = s(1.0);
+    auto st = c.initial_state();
+    double u = 0.0;
+    for (int k = 0; k < 100; ++k) u = c.step(st, s(2.0), s(0.0), 1e-3, range)(0);
+    CHECK(std::isfinite(u));
+    CHECK(std::isfinite(st.integral));
+}

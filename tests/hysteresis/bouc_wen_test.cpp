@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 using namespace sloop;
 
@@ -154,4 +155,21 @@ TEST_CASE("the issue's contract: default benchmark oscillator, band-limited resp
     const Eigen::VectorXd yf = response(bw, u, 1.0 / 750.0, {.hold = input_hold::first_order});
     REQUIRE(yb.size() == n);
     CHECK((yb - yf).cwiseAbs().maxCoeff() <= 1e-3 * yb.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("Bouc-Wen models validate their parameters", "[hysteresis][bouc_wen][errors]") {
+    CHECK_NOTHROW(bouc_wen_oscillator<double>{}.validate());
+    CHECK_THROWS_WITH((bouc_wen_oscillator<double>{.mL = 0.0}.validate()),
+                      "bouc_wen_oscillator: mL = 0, expected a finite mass > 0");
+    CHECK_THROWS_WITH((bouc_wen_oscillator<double>{.nu = std::numeric_limits<double>::quiet_NaN()}.validate()),
+                      Catch::Contains("nu = nan"));
+    CHECK_THROWS_WITH((bouc_wen_oscillator<double>{.kL = std::numeric_limits<double>::infinity()}.validate()),
+                      Catch::Contains("kL = inf"));
+    const bouc_wen_hysteresis<double> element{.alpha = std::numeric_limits<double>::quiet_NaN()};
+    CHECK_THROWS_WITH(element.validate(), Catch::Contains("bouc_wen_hysteresis: alpha = nan"));
+    // The batch response checks the element and the record once per call.
+    CHECK_THROWS_AS(response_of(element, Eigen::VectorXd::Zero(4)), std::invalid_argument);
+    Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(5, 0.0, 1.0);
+    v(3) = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(response_of(bouc_wen_hysteresis<double>{}, v), Catch::Contains("v(3) = nan"));
 }

@@ -10,13 +10,14 @@
 #include <sloop/hysteresis/prandtl_ishlinskii.hpp>
 #include <sloop/reference/references.hpp>
 #include <sloop/sim/response.hpp>
-#include <sloop/sim/simulate.hpp>
+#include <sloop/loop/simulate.hpp>
 
 #include <catch2/catch.hpp>
 
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <new>
 
 namespace {
@@ -130,4 +131,31 @@ TEST_CASE("the loop with a hysteresis plant allocates nothing per step", "[hyste
     run(loop, h, [&](const sample_t<decltype(loop)>& s) { sum += s.e(0) * s.e(0); });
     CHECK(allocations.load() == before);
     CHECK(std::isfinite(sum));
+}
+
+TEST_CASE("a Hammerstein loop checks its element and its linear part once, at build and at run",
+          "[hysteresis][hammerstein][errors]") {
+    prandtl_ishlinskii<double, 2> actuator;
+    actuator.thresholds << 0.0, 5.0;
+    actuator.weights << 0.6, 0.15;
+    const auto drive = series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0});
+    const pid<double> c{.kp = 2.0, .ki = 8000.0};
+    const step<double> r{.amplitude = 1e-6};
+    auto bad = actuator;
+    bad.thresholds(1) = -5.0;
+    CHECK_THROWS_WITH(closed_loop(r, c, drive, hammerstein(bad, table1())),
+                      "prandtl_ishlinskii: thresholds(1) = -5, expected a finite threshold >= 0");
+    auto lin = table1();
+    lin.A(1, 0) = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(closed_loop(r, c, drive, hammerstein(actuator, lin)),
+                      Catch::Contains("state_space: A(1, 0) = nan"));
+    // A loop assembled by hand skips closed_loop(...); run() checks it once.
+    using P = decltype(hammerstein(bad, table1()));
+    const closed_loop_t<step<double>, pid<double>, decltype(drive), P> by_hand{r, c, drive, hammerstein(bad, table1())};
+    CHECK_THROWS_AS(ise(by_hand, horizon<double>{.dt = 1e-5, .duration = 1e-3}), std::invalid_argument);
+    // A cascade's clamp between its operators: crossed limits are an error.
+    const auto inv = actuator.inverse();
+    const auto crossed = hysteresis_cascade<decltype(inv), decltype(actuator)>{inv, actuator, 10.0, 0.0};
+    CHECK_THROWS_WITH(closed_loop(r, c, drive, hammerstein(crossed, table1())),
+                      "hysteresis_cascade: lower = 10, expected a lower limit <= upper = 0");
 }

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
 #include <random>
 
 using namespace sloop;
@@ -66,4 +67,37 @@ TEST_CASE("fits reject records they cannot use", "[hysteresis][fit]") {
     bad(7) = std::numeric_limits<double>::infinity();
     CHECK_THROWS_AS(fit_maxwell_slip<4>(bad, v), std::invalid_argument);
     CHECK_THROWS_AS(fit_prandtl_ishlinskii<60>(v, v), std::invalid_argument);
+}
+
+TEST_CASE("Maxwell slip validates its parameters and its input record", "[hysteresis][maxwell][errors]") {
+    maxwell_slip<double, 2> m;
+    m.stiffness << 1.0, 2.0;
+    m.breakaway << 0.5, 0.0;  // a zero breakaway force is a plain (always slipping) element
+    CHECK_NOTHROW(m.validate());
+    auto bad = m;
+    bad.stiffness(1) = 0.0;  // update() divides by it
+    CHECK_THROWS_WITH(bad.validate(), "maxwell_slip: stiffness(1) = 0, expected a finite stiffness > 0");
+    bad = m;
+    bad.breakaway(0) = -1.0;
+    CHECK_THROWS_WITH(bad.validate(), Catch::Contains("breakaway(0) = -1"));
+    bad = m;
+    bad.linear_stiffness = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_AS(bad.response(Eigen::VectorXd::Zero(4)), std::invalid_argument);
+    Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(6, -1.0, 1.0);
+    v(2) = std::numeric_limits<double>::infinity();
+    CHECK_THROWS_WITH(m.response(v), Catch::Contains("maxwell_slip::response: v(2) = inf"));
+}
+
+TEST_CASE("Maxwell-slip fit rejects a bad threshold_span and an output with no hysteresis", "[hysteresis][maxwell][fit][errors]") {
+    const Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(300, 0.0, 12.0).array().sin();
+    CHECK_THROWS_WITH(fit_maxwell_slip<3>(v, v, {.threshold_span = std::numeric_limits<double>::quiet_NaN()}),
+                      "fit_maxwell_slip: threshold_span = nan, expected a finite value > 0 (the largest threshold as a "
+                      "fraction of half the input range)");
+    CHECK_THROWS_AS(fit_maxwell_slip<3>(v, v, {.threshold_span = 1e308}), std::invalid_argument);  // 1e308 * 3 overflows
+    CHECK_THROWS_AS(fit_maxwell_slip<3>(v, v, {.threshold_span = -0.5}), std::invalid_argument);
+    CHECK_THROWS_AS(fit_maxwell_slip<3>(v, Eigen::VectorXd::Constant(300, -4.0)), std::domain_error);
+    // y = v is a linear spring alone: fitted exactly, with finite thresholds.
+    const auto fit = fit_maxwell_slip<3>(v, v);
+    CHECK(fit.linear_stiffness == Approx(1.0).epsilon(1e-9));
+    CHECK(fit.to_prandtl_ishlinskii().thresholds.allFinite());
 }

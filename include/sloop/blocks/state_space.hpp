@@ -2,6 +2,7 @@
 // Continuous-time linear state-space model dx/dt = A x + B u, y = C x + D u,
 // with its sizes as template parameters.
 
+#include <sloop/blocks/static_blocks.hpp>
 #include <sloop/core/concepts.hpp>
 
 namespace sloop {
@@ -29,6 +30,14 @@ struct state_space {
         return C * x + D * u;
     }
 
+    // Checked once where a loop or a cost is built (never per step).
+    void validate() const {
+        detail::require_finite_entries("state_space", "A", A, "a finite entry (the state matrix)");
+        detail::require_finite_entries("state_space", "B", B, "a finite entry (the input matrix)");
+        detail::require_finite_entries("state_space", "C", C, "a finite entry (the output matrix)");
+        detail::require_finite_entries("state_space", "D", D, "a finite entry (the feedthrough matrix)");
+    }
+
     // The same model on another scalar (float, or an automatic-differentiation type).
     template <class T>
     [[nodiscard]] state_space<T, Nx, Nu, Ny> cast() const {
@@ -54,6 +63,14 @@ struct discrete_state_space {
 
     [[nodiscard]] state_type initial_state() const { return state_type::Zero(); }
     [[nodiscard]] state_type next(const state_type& x, const vector<S, Nu>& u) const { return A * x + B * u; }
+    void validate() const {
+        detail::require_finite_entries("discrete_state_space", "A", A, "a finite entry (the state matrix)");
+        detail::require_finite_entries("discrete_state_space", "B", B, "a finite entry (the input matrix)");
+        detail::require_finite_entries("discrete_state_space", "C", C, "a finite entry (the output matrix)");
+        detail::require_finite_entries("discrete_state_space", "D", D, "a finite entry (the feedthrough matrix)");
+        if (!(value_of(dt) > 0.0) || !is_finite(dt))
+            throw detail::parameter_error("discrete_state_space", "dt", value_of(dt), "a finite value > 0 (the sample time)");
+    }
     [[nodiscard]] vector<S, Ny> output(const state_type& x, const vector<S, Nu>& u) const {
         return C * x + D * u;
     }

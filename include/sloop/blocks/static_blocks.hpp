@@ -7,10 +7,72 @@
 #include <sloop/core/concepts.hpp>
 
 #include <algorithm>
+#include <charconv>
+#include <limits>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <utility>
 
 namespace sloop {
+
+// The one shape of a bad-parameter error (docs/errors.md): the block, the
+// parameter, its value and what was expected, e.g.
+// "pid: tf = -1e-06, expected a finite value >= 0 (the derivative filter time constant)".
+// Blocks check their parameters once, where a loop or a cost is built, never
+// per sample; the message is only assembled on the throwing path.
+namespace detail {
+
+[[nodiscard]] inline std::string format_number(double v) {
+    // Shortest round-trip form, independent of the locale.
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+[[nodiscard]] inline std::invalid_argument parameter_error(std::string_view block, std::string_view name, double value,
+                                                           std::string_view expected) {
+    std::string m;
+    m.append(block).append(": ").append(name).append(" = ").append(format_number(value));
+    m.append(", expected ").append(expected);
+    return std::invalid_argument(m);
+}
+
+template <class S>
+void require_finite(std::string_view block, std::string_view name, const S& v, std::string_view expected) {
+    if (!is_finite(v)) throw parameter_error(block, name, value_of(v), expected);
+}
+
+// A finite value >= 0 (a time constant, a threshold).
+template <class S>
+void require_finite_non_negative(std::string_view block, std::string_view name, const S& v,
+                                 std::string_view expected) {
+    if (!(value_of(v) >= 0.0) || !is_finite(v)) throw parameter_error(block, name, value_of(v), expected);
+}
+
+// Every entry of a matrix parameter finite; the message names the entry.
+template <class Derived>
+void require_finite_entries(std::string_view block, std::string_view name, const Eigen::MatrixBase<Derived>& m,
+                            std::string_view expected) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j)
+        for (Eigen::Index i = 0; i < m.rows(); ++i)
+            if (!is_finite(m(i, j))) {
+                std::string entry(name);
+                if (m.cols() == 1)
+                    entry.append("(").append(std::to_string(i)).append(")");
+                else
+                    entry.append("(").append(std::to_string(i)).append(", ").append(std::to_string(j)).append(")");
+                throw parameter_error(block, entry, value_of(m(i, j)), expected);
+            }
+}
+
+// Calls b.validate() when the block has one: a user's own block without it still works.
+template <class B>
+void validate_if_able(const B& b) {
+    if constexpr (requires { b.validate(); }) b.validate();
+}
+
+}  // namespace detail
 
 template <class S>
 struct gain {
@@ -22,6 +84,9 @@ struct gain {
     [[nodiscard]] vector<S, 1> operator()(const vector<S, 1>& u) const { return u * factor; }
     [[nodiscard]] limits<S, 1> input_limits() const { return {}; }
     [[nodiscard]] sloop::matrix<S, 1, 1> linear_map() const { return sloop::matrix<S, 1, 1>::Constant(factor); }
+    // An infinite gain is an error, not a cost: behind a saturation it would
+    // make a bang-bang drive with a finite, meaningless cost.
+    void validate() const { detail::require_finite("gain", "factor", factor, "a finite value"); }
     template <class T>
     [[nodiscard]] gain<T> cast() const { return {T(factor)}; }
 };
@@ -40,9 +105,20 @@ struct saturation {
         return vector<S, 1>::Constant(value_of(x) < value_of(lower) ? lower : (value_of(x) > value_of(upper) ? upper : x));
     }
     [[nodiscard]] limits<S, 1> input_limits() const {
-        if (!(value_of(lower) <= value_of(upper)))
-            throw std::invalid_argument("saturation: lower limit must not exceed upper limit");
+        validate();
         return {vector<S, 1>::Constant(lower), vector<S, 1>::Constant(upper)};
+    }
+    // Infinite limits are allowed (no limit on that side); a limit that
+    // would clamp every command to an infinity is not.
+    void validate() const {
+        const double lo = value_of(lower), hi = value_of(upper);
+        if (!(lo < std::numeric_limits<double>::infinity()))
+            throw detail::parameter_error("saturation", "lower", lo, "a number below +inf (the lower limit; -inf for none)");
+        if (!(hi > -std::numeric_limits<double>::infinity()))
+            throw detail::parameter_error("saturation", "upper", hi, "a number above -inf (the upper limit; +inf for none)");
+        if (!(lo <= hi))
+            throw detail::parameter_error("saturation", "lower", lo,
+                                          "a lower limit <= upper = " + detail::format_number(hi));
     }
     template <class T>
     [[nodiscard]] saturation<T> cast() const { return {T(lower), T(upper)}; }
@@ -77,6 +153,11 @@ struct series_block {
     Second second;
 
     [[nodiscard]] output_t<Second> operator()(const input_t<First>& u) const { return second(first(u)); }
+
+    void validate() const {
+        detail::validate_if_able(first);
+        detail::validate_if_able(second);
+    }
 
     [[nodiscard]] limits<scalar_type, inputs> input_limits() const {
         auto inner = first.input_limits();

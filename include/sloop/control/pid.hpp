@@ -4,9 +4,11 @@
 // for every tf >= 0; tf = 0 gives the plain backward difference), optional
 // derivative on the measurement, and anti-windup against the drive's limits.
 
+#include <sloop/blocks/static_blocks.hpp>
 #include <sloop/core/concepts.hpp>
 
 #include <cmath>
+#include <type_traits>
 
 namespace sloop {
 
@@ -73,19 +75,55 @@ struct pid {
     }
 
     // Never below dt: a faster bleed than one sample makes the recursion oscillate.
+    // Ti = kp/ki and Td = kd/kp are taken by magnitude: gains of mixed sign
+    // would otherwise give a negative or NaN time constant.
     [[nodiscard]] S effective_tracking_time(S dt) const {
+        using std::abs;
         using std::sqrt;
         S t = tracking_time;
         if (!(value_of(t) > 0.0)) {
             const bool has_i = value_of(ki) != 0.0 && value_of(kp) != 0.0;
             if (has_i && value_of(kd) != 0.0)
-                t = sqrt((kp / ki) * (kd / kp));
+                t = sqrt(abs((kp / ki) * (kd / kp)));
             else if (has_i)
-                t = kp / ki;
+                t = abs(kp / ki);
             else
                 t = dt;
         }
         return value_of(t) < value_of(dt) ? dt : t;
+    }
+
+    // Checked once where a loop or a cost is built, not in step(): the
+    // kernel stays a few multiply-adds. A tf < 0 would put the filter's pole
+    // outside the unit circle; an enum value outside its list would make
+    // step() skip the integrator silently.
+    void validate() const {
+        detail::require_finite("pid", "kp", kp, "a finite value (the proportional gain)");
+        detail::require_finite("pid", "ki", ki, "a finite value (the integral gain)");
+        detail::require_finite("pid", "kd", kd, "a finite value (the derivative gain)");
+        detail::require_finite_non_negative("pid", "tf", tf,
+                                            "a finite value >= 0 (the derivative filter time constant)");
+        detail::require_finite_non_negative(
+            "pid", "tracking_time", tracking_time,
+            "a finite value >= 0 (the back-calculation time constant; 0 picks one from the gains)");
+        switch (windup) {
+            case anti_windup::none:
+            case anti_windup::clamping:
+            case anti_windup::back_calculation: break;
+            default:
+                throw detail::parameter_error("pid", "windup",
+                                              static_cast<double>(static_cast<std::underlying_type_t<anti_windup>>(windup)),
+                                              "anti_windup::none, clamping or back_calculation");
+        }
+        switch (derivative) {
+            case derivative_on::error:
+            case derivative_on::measurement: break;
+            default:
+                throw detail::parameter_error(
+                    "pid", "derivative",
+                    static_cast<double>(static_cast<std::underlying_type_t<derivative_on>>(derivative)),
+                    "derivative_on::error or derivative_on::measurement");
+        }
     }
 
     template <class T>

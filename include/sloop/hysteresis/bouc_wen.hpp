@@ -57,6 +57,21 @@ struct bouc_wen_oscillator {
         return vector<S, 1>::Constant(x(0));
     }
 
+    // Checked once where a loop is built (never per step).
+    void validate() const {
+        constexpr const char* who = "bouc_wen_oscillator";
+        if (!(value_of(mL) > 0.0) || !is_finite(mL))
+            throw detail::parameter_error(who, "mL", value_of(mL), "a finite mass > 0");
+        detail::require_finite(who, "cL", cL, "a finite value (the damping)");
+        detail::require_finite(who, "kL", kL, "a finite value (the stiffness)");
+        detail::require_finite(who, "alpha", alpha, "a finite value");
+        detail::require_finite(who, "beta", beta, "a finite value");
+        detail::require_finite(who, "gamma", gamma, "a finite value");
+        detail::require_finite(who, "delta", delta, "a finite value");
+        if (!(value_of(nu) > 0.0) || !is_finite(nu))
+            throw detail::parameter_error(who, "nu", value_of(nu), "a finite exponent > 0");
+    }
+
     template <class T>
     [[nodiscard]] bouc_wen_oscillator<T> cast() const {
         return {T(mL), T(cL), T(kL), T(alpha), T(beta), T(gamma), T(delta), T(nu)};
@@ -111,6 +126,17 @@ struct bouc_wen_hysteresis {
         s(0) = sign * g;
         s(1) = v;
         return d * v - s(0);
+    }
+
+    // Finite parameters; the sign of beta -/+ gamma is left free (a
+    // negative one is a loop that grows with the input path, not an error).
+    void validate() const {
+        constexpr const char* who = "bouc_wen_hysteresis";
+        detail::require_finite(who, "d", d, "a finite value (the piezo coefficient)");
+        detail::require_finite(who, "alpha", alpha, "a finite value");
+        detail::require_finite(who, "beta", beta, "a finite value");
+        detail::require_finite(who, "gamma", gamma, "a finite value");
+        detail::require_finite(who, "initial_input", initial_input, "a finite value");
     }
 
     template <class T>

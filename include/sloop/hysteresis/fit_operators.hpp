@@ -9,6 +9,7 @@
 #include <sloop/hysteresis/prandtl_ishlinskii.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,32 @@ inline void check_fit_record(const Eigen::VectorXd& v, const Eigen::VectorXd& y,
     if (v.size() < n + 2) throw std::invalid_argument(std::string(who) + ": the record is shorter than the number of weights");
     if (!v.allFinite() || !y.allFinite()) throw std::invalid_argument(std::string(who) + ": the records must be finite");
     if (!(v.maxCoeff() > v.minCoeff())) throw std::invalid_argument(std::string(who) + ": the input is constant");
+}
+
+// The largest threshold, span * (max v - min v) / 2: finite and > 0, or the
+// grid (and every threshold on it) would be NaN or infinite. The grid is
+// built as half * i / n, so half * n must be finite too.
+inline double threshold_half_range(const Eigen::VectorXd& v, const operator_fit_options& opt, int n, const char* who) {
+    const double span = opt.threshold_span;
+    if (!(span > 0.0) || !std::isfinite(span))
+        throw parameter_error(who, "threshold_span", span,
+                              "a finite value > 0 (the largest threshold as a fraction of half the input range)");
+    const double half = 0.5 * (v.maxCoeff() - v.minCoeff()) * span;
+    if (!std::isfinite(half * n))
+        throw parameter_error(who, "threshold_span", span,
+                              "a value small enough for the threshold grid to stay finite (half the input range "
+                              "times threshold_span is " + format_number(half) + ")");
+    return half;
+}
+
+// All weights zero: the output is constant, or it falls as the input rises,
+// which no sum of plays with non-negative weights can follow. The fitted
+// operator would then be a constant with no inverse.
+inline void require_some_hysteresis(const Eigen::VectorXd& w, const char* who) {
+    if (!(w.maxCoeff() > 0.0))
+        throw std::domain_error(std::string(who) +
+                                ": every fitted weight is zero, so there is no hysteresis to fit (the output is "
+                                "constant, or it decreases as the input increases); the model would have no inverse");
 }
 
 // Column j: play response of v - v(0) with threshold r(j), from virgin memory.
@@ -62,11 +89,12 @@ template <int N>
 [[nodiscard]] prandtl_ishlinskii<double, N> fit_prandtl_ishlinskii(const Eigen::VectorXd& v, const Eigen::VectorXd& y,
                                                                    operator_fit_options opt = {}) {
     detail::check_fit_record(v, y, N, "fit_prandtl_ishlinskii");
-    const double half = 0.5 * (v.maxCoeff() - v.minCoeff()) * opt.threshold_span;
+    const double half = detail::threshold_half_range(v, opt, N, "fit_prandtl_ishlinskii");
     Eigen::VectorXd r(N);
     for (int i = 0; i < N; ++i) r(i) = half * i / N;
     Eigen::MatrixXd h = detail::play_columns(v, r);
     auto fit = detail::nnls_with_offset(h, y);
+    detail::require_some_hysteresis(fit.weights, "fit_prandtl_ishlinskii");
     if (!(fit.weights(0) > 0.0)) {
         // A zero elastic weight would make the operator non-invertible; force
         // a small positive one (1e-6 of the total) and refit the rest.
@@ -93,7 +121,7 @@ template <int N>
 [[nodiscard]] maxwell_slip<double, N> fit_maxwell_slip(const Eigen::VectorXd& v, const Eigen::VectorXd& y,
                                                        operator_fit_options opt = {}) {
     detail::check_fit_record(v, y, N + 1, "fit_maxwell_slip");
-    const double half = 0.5 * (v.maxCoeff() - v.minCoeff()) * opt.threshold_span;
+    const double half = detail::threshold_half_range(v, opt, N, "fit_maxwell_slip");
     Eigen::VectorXd r(N);
     for (int i = 0; i < N; ++i) r(i) = half * (i + 1) / N;
     const Eigen::MatrixXd plays = detail::play_columns(v, r);
@@ -101,6 +129,7 @@ template <int N>
     h.col(0) = v.array() - v(0);
     for (int i = 0; i < N; ++i) h.col(i + 1) = h.col(0) - plays.col(i);  // stop operators
     const auto fit = detail::nnls_with_offset(h, y);
+    detail::require_some_hysteresis(fit.weights, "fit_maxwell_slip");
     maxwell_slip<double, N> m;
     m.linear_stiffness = fit.weights(0);
     const double tiny = 1e-12 * std::max(fit.weights.maxCoeff(), 1e-300);

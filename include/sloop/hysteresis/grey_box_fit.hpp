@@ -5,6 +5,7 @@
 // the residual structure); any Optimizer policy (bfgs, nelder_mead) is
 // accepted too and then minimises the sum of squares.
 
+#include <sloop/blocks/static_blocks.hpp>
 #include <sloop/core/dual.hpp>
 #include <sloop/optim/result.hpp>
 
@@ -35,9 +36,30 @@ struct levenberg_marquardt {
     long max_iterations = 100;
     double initial_damping = 1e-3;
 
+    // Finite tolerances >= 0, a finite damping > 0 (a NaN one made every
+    // step NaN, which the step-size test then read as convergence).
+    void validate() const {
+        constexpr const char* who = "levenberg_marquardt";
+        detail::require_finite_non_negative(who, "tol_step", tol_step, "a finite value >= 0");
+        detail::require_finite_non_negative(who, "tol_cost", tol_cost, "a finite value >= 0");
+        if (max_iterations < 0)
+            throw detail::parameter_error(who, "max_iterations", static_cast<double>(max_iterations), "a count >= 0");
+        if (!(initial_damping > 0.0) || !std::isfinite(initial_damping))
+            throw detail::parameter_error(who, "initial_damping", initial_damping,
+                                          "a finite value > 0 (the damping relative to max diag(J'J))");
+    }
+
+    // A trial point whose residuals or Jacobian are not finite is a rejected
+    // step (the damping grows and the step shrinks), never a new iterate, so
+    // the reported point and cost are always finite. A start whose residuals
+    // are not finite stops at once with stop_reason::non_finite_start, as
+    // every optimizer policy does. When the step shrinks to nothing against
+    // such a wall of non-finite residuals the result is not converged
+    // (stop_reason::line_search_failed: no acceptable step was found).
     template <int P, class R>
         requires GreyBoxResiduals<R, P>
     [[nodiscard]] optimization_result<P> minimize_residuals(const R& residuals, const vector<double, P>& x0) const {
+        validate();
         if (!all_finite(x0)) throw std::invalid_argument("levenberg_marquardt: the start point is not finite");
         optimization_result<P> res;
         vector<double, P> x = x0;
@@ -52,48 +74,82 @@ struct levenberg_marquardt {
             res.reason = stop_reason::non_finite_start;
             return res;
         }
-        double mu = initial_damping * a.diagonal().maxCoeff();
+        // A zero Jacobian (diag(J'J) = 0) would make the damping 0: fall back to the factor itself.
+        const double dmax = a.diagonal().maxCoeff();
+        double mu = initial_damping * (dmax > 0.0 ? dmax : 1.0);
         double nu = 2.0;
+        bool last_trial_non_finite = false;
         res.reason = stop_reason::max_iterations;
         for (long it = 0; it < max_iterations; ++it) {
             res.iterations = it + 1;
             // Damping scaled by diag(J'J): steps are invariant to parameter units.
-            const vector<double, P> scale = a.diagonal().cwiseMax(1e-12 * a.diagonal().maxCoeff());
+            const double amax = a.diagonal().maxCoeff();
+            const vector<double, P> scale = a.diagonal().cwiseMax(amax > 0.0 ? 1e-12 * amax : 1.0);
             matrix<double, P, P> damped = a;
             damped.diagonal() += mu * scale;
             const vector<double, P> step = damped.ldlt().solve(-g);
+            if (!std::isfinite(mu)) {
+                // The damping grew past the range of a double: no acceptable step exists from x.
+                res.reason = stop_reason::line_search_failed;
+                break;
+            }
+            if (!all_finite(step)) {
+                // A singular damped system (mu underflowed to 0): damp harder and retry.
+                mu = mu > 0.0 ? mu * nu : initial_damping * (amax > 0.0 ? amax : 1.0);
+                nu *= 2.0;
+                continue;
+            }
             if (step.norm() <= tol_step * (x.norm() + tol_step)) {
-                res.reason = stop_reason::tolerance;
-                res.converged = true;
+                if (last_trial_non_finite) {
+                    res.reason = stop_reason::line_search_failed;
+                } else {
+                    res.reason = stop_reason::tolerance;
+                    res.converged = true;
+                }
                 break;
             }
             const vector<double, P> trial = x + step;
             const Eigen::VectorXd rt = residuals(trial);
             ++res.evaluations;
-            const double cost_trial = std::isfinite(rt.squaredNorm()) ? 0.5 * rt.squaredNorm()
-                                                                     : std::numeric_limits<double>::infinity();
+            const double ss = rt.squaredNorm();
+            const double cost_trial = std::isfinite(ss) ? 0.5 * ss : std::numeric_limits<double>::infinity();
             const double predicted = 0.5 * step.dot(mu * scale.cwiseProduct(step) - g);
             const double rho = (cost - cost_trial) / predicted;
-            if (std::isfinite(cost_trial) && rho > 0.0) {
-                const double decrease = cost - cost_trial;
-                x = trial;
-                cost = linearise(residuals, x, a, g);
+            bool accepted = false;
+            bool wall = !std::isfinite(cost_trial);
+            if (!wall && predicted > 0.0 && rho > 0.0) {
+                // The trial's linearisation must be finite too (residuals can be
+                // finite where their derivatives are not); else it is rejected.
+                matrix<double, P, P> a_trial;
+                vector<double, P> g_trial;
+                const double relinearised = linearise(residuals, trial, a_trial, g_trial);
                 ++res.evaluations;
                 ++res.gradient_evaluations;
-                mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
-                nu = 2.0;
-                if (decrease <= tol_cost * cost) {
-                    res.reason = stop_reason::tolerance;
-                    res.converged = true;
-                    break;
+                wall = !std::isfinite(relinearised);
+                if (!wall) {
+                    accepted = true;
+                    const double decrease = cost - relinearised;
+                    x = trial;
+                    cost = relinearised;
+                    a = a_trial;
+                    g = g_trial;
+                    mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+                    nu = 2.0;
+                    if (decrease <= tol_cost * cost) {
+                        res.reason = stop_reason::tolerance;
+                        res.converged = true;
+                        break;
+                    }
                 }
-            } else {
+            }
+            last_trial_non_finite = wall;
+            if (!accepted) {
                 mu *= nu;
                 nu *= 2.0;
             }
         }
         res.x = x;
-        res.value = 2.0 * cost;  // the sum of squares
+        res.value = 2.0 * cost;  // the sum of squares, finite: only finite iterates are accepted
         return res;
     }
 

@@ -47,6 +47,18 @@ struct hysteresis_cascade {
         s.template tail<B::states>() = sb;
         return y;
     }
+    void validate() const {
+        detail::validate_if_able(first);
+        detail::validate_if_able(second);
+        const double lo = value_of(lower), hi = value_of(upper);
+        if (!(lo < std::numeric_limits<double>::infinity()))
+            throw detail::parameter_error("hysteresis_cascade", "lower", lo, "a number below +inf (-inf for no limit)");
+        if (!(hi > -std::numeric_limits<double>::infinity()))
+            throw detail::parameter_error("hysteresis_cascade", "upper", hi, "a number above -inf (+inf for no limit)");
+        if (!(lo <= hi))
+            throw detail::parameter_error("hysteresis_cascade", "lower", lo,
+                                          "a lower limit <= upper = " + detail::format_number(hi));
+    }
     template <class T>
     [[nodiscard]] auto cast() const {
         using CA = decltype(first.template cast<T>());
@@ -132,6 +144,11 @@ struct hammerstein_plant {
             return hammerstein_stepper<HK, Nx>{hysteresis.template cast<K>(), d.A.template cast<K>(),
                                                d.B.template cast<K>(), d.C.template cast<K>(), K(d.D(0, 0))};
         }
+    }
+    // Checked once where a loop is built (never per step).
+    void validate() const {
+        detail::validate_if_able(hysteresis);
+        linear.validate();
     }
     template <class T>
     [[nodiscard]] auto cast() const {

@@ -7,6 +7,8 @@
 #include <sloop/hysteresis/prandtl_ishlinskii.hpp>
 
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 namespace sloop {
 
@@ -38,8 +40,26 @@ struct maxwell_slip {
         return force;
     }
 
+    // Throws std::invalid_argument for a non-finite input sample or a bad parameter.
     [[nodiscard]] Eigen::Matrix<S, Eigen::Dynamic, 1> response(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v) const {
-        return response_of(*this, v);
+        return response_of(*this, v, "maxwell_slip::response");
+    }
+
+    // update() divides by each stiffness, so they must be > 0.
+    void validate() const {
+        constexpr std::string_view who = "maxwell_slip";
+        for (int i = 0; i < N; ++i) {
+            if (!(value_of(stiffness(i)) > 0.0) || !is_finite(stiffness(i)))
+                throw detail::parameter_error(who, "stiffness(" + std::to_string(i) + ")", value_of(stiffness(i)),
+                                              "a finite stiffness > 0");
+            if (!(value_of(breakaway(i)) >= 0.0) || !is_finite(breakaway(i)))
+                throw detail::parameter_error(who, "breakaway(" + std::to_string(i) + ")", value_of(breakaway(i)),
+                                              "a finite breakaway force >= 0");
+        }
+        detail::require_finite(who, "linear_stiffness", linear_stiffness, "a finite value");
+        detail::require_finite(who, "input_offset", input_offset, "a finite value");
+        detail::require_finite(who, "output_offset", output_offset, "a finite value");
+        detail::require_finite_entries(who, "initial", initial, "a finite slider position");
     }
 
     // The same map as a Prandtl-Ishlinskii operator with N + 1 plays:

@@ -3,12 +3,14 @@
 // a fixed-size memory state advanced once per input sample, and the play
 // operator that Prandtl-Ishlinskii and Maxwell-slip models are built from.
 
+#include <sloop/blocks/static_blocks.hpp>
 #include <sloop/core/concepts.hpp>
 
 #include <Eigen/Core>
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace sloop {
 
@@ -42,10 +44,15 @@ template <class S>
     return previous;
 }
 
-// Applies operator h from its initial state to every sample of v.
+// Applies operator h from its initial state to every sample of v. The
+// operator's parameters and the record are checked once per call, not per
+// sample: a play ignores a NaN input (every comparison with it is false), so
+// an unchecked NaN sample would vanish from the output without a trace.
 template <HysteresisOperator H>
 [[nodiscard]] Eigen::Matrix<typename H::scalar_type, Eigen::Dynamic, 1> response_of(
-    const H& h, const Eigen::Matrix<typename H::scalar_type, Eigen::Dynamic, 1>& v) {
+    const H& h, const Eigen::Matrix<typename H::scalar_type, Eigen::Dynamic, 1>& v, std::string_view who = "response_of") {
+    detail::validate_if_able(h);
+    detail::require_finite_entries(who, "v", v, "a finite input sample");
     Eigen::Matrix<typename H::scalar_type, Eigen::Dynamic, 1> y(v.size());
     auto s = h.initial_state();
     for (Eigen::Index k = 0; k < v.size(); ++k) y(k) = h.update(s, v(k));

@@ -6,6 +6,8 @@
 #include <sloop/hysteresis/operator.hpp>
 
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 namespace sloop {
 
@@ -37,8 +39,24 @@ struct prandtl_ishlinskii {
         return y;
     }
 
+    // Throws std::invalid_argument for a non-finite input sample or parameter.
     [[nodiscard]] Eigen::Matrix<S, Eigen::Dynamic, 1> response(const Eigen::Matrix<S, Eigen::Dynamic, 1>& v) const {
-        return response_of(*this, v);
+        return response_of(*this, v, "prandtl_ishlinskii::response");
+    }
+
+    // Finite parameters and thresholds >= 0 (a play with a negative
+    // threshold has crossed bounds and no meaning). Weights may have any
+    // sign: a Maxwell-slip model maps to negative ones.
+    void validate() const {
+        constexpr std::string_view who = "prandtl_ishlinskii";
+        detail::require_finite_entries(who, "weights", weights, "a finite weight");
+        for (int i = 0; i < N; ++i)
+            if (!(value_of(thresholds(i)) >= 0.0) || !is_finite(thresholds(i)))
+                throw detail::parameter_error(who, "thresholds(" + std::to_string(i) + ")", value_of(thresholds(i)),
+                                              "a finite threshold >= 0");
+        detail::require_finite(who, "input_offset", input_offset, "a finite value");
+        detail::require_finite(who, "output_offset", output_offset, "a finite value");
+        detail::require_finite_entries(who, "initial", initial, "a finite play output");
     }
 
     // The loading curve y = sum_i w_i (v - r_i)^+ has slope W_i = w_0 + ... + w_i

@@ -2,7 +2,9 @@
 // closed_loop(reference, controller, [drive,] plant): the composition of a
 // reference, a digital controller, a static drive chain and a plant into one
 // statically sized loop value. The sizes are checked here, once, with a
-// sentence, so that a mismatch never surfaces inside a kernel.
+// sentence, so that a mismatch never surfaces inside a kernel; the blocks'
+// parameters are checked here too (validate()), and again once at the start
+// of every run, never per step.
 
 #include <sloop/blocks/static_blocks.hpp>
 #include <sloop/core/concepts.hpp>
@@ -43,7 +45,18 @@ struct closed_loop_t {
     D drive;
     P plant;
 
-    // The same loop with another controller (what tuning varies).
+    // Every block that can check its parameters does (docs/errors.md):
+    // std::invalid_argument naming the block, the parameter and its value.
+    // A user's own block without validate() is taken as it is.
+    void validate() const {
+        detail::validate_if_able(reference);
+        detail::validate_if_able(controller);
+        detail::validate_if_able(drive);
+        detail::validate_if_able(plant);
+    }
+
+    // The same loop with another controller (what tuning varies). Not
+    // validated here: tuning builds one per evaluation, and run() checks.
     template <Controller C2>
     [[nodiscard]] closed_loop_t<R, C2, D, P> with_controller(C2 c) const {
         return {reference, std::move(c), drive, plant};
@@ -56,14 +69,18 @@ struct closed_loop_t {
 
 template <Reference R, Controller C, StaticBlock D, Plant P>
 [[nodiscard]] closed_loop_t<R, C, D, P> closed_loop(R reference, C controller, D drive, P plant) {
-    return {std::move(reference), std::move(controller), std::move(drive), std::move(plant)};
+    closed_loop_t<R, C, D, P> loop{std::move(reference), std::move(controller), std::move(drive), std::move(plant)};
+    loop.validate();
+    return loop;
 }
 
 // Without a drive chain the command goes straight to the plant.
 template <Reference R, Controller C, Plant P>
 [[nodiscard]] auto closed_loop(R reference, C controller, P plant) {
     using D = identity<scalar_t<C>, C::outputs>;
-    return closed_loop_t<R, C, D, P>{std::move(reference), std::move(controller), D{}, std::move(plant)};
+    closed_loop_t<R, C, D, P> loop{std::move(reference), std::move(controller), D{}, std::move(plant)};
+    loop.validate();
+    return loop;
 }
 
 template <class L>

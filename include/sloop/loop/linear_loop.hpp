@@ -68,11 +68,8 @@ void check_linear_loop() {
                   "linear loop analysis runs in double: cast the plant to double first");
 }
 
-inline void check_pid(const pid<double>& c) {
-    if (!std::isfinite(c.kp) || !std::isfinite(c.ki) || !std::isfinite(c.kd) || !std::isfinite(c.tf))
-        throw std::invalid_argument("linear loop: the pid gains must be finite");
-    if (c.tf < 0.0) throw std::invalid_argument("linear loop: the derivative filter time tf must be >= 0");
-}
+// The pid's own checks (finite gains, tf >= 0, a known enum): std::invalid_argument naming the parameter.
+inline void check_pid(const pid<double>& c) { c.validate(); }
 
 }  // namespace detail
 
@@ -103,7 +100,7 @@ template <class L>
     constexpr int Nx = L::plant_type::states;
     constexpr int N = Nx + 2;
     const pid<double>& c = loop.controller;
-    detail::check_pid(c);
+    loop.validate();  // every block once, the pid included (a loop may be built by hand or by with_controller)
     const auto [b, d] = loop_plant_input(loop);
     const auto& A = loop.plant.A;
     const matrix<double, 1, Nx> C = loop.plant.C;

@@ -92,6 +92,9 @@ struct gain_objective {
         const vector<S, 3> g = map.to_gains(z);
         const double inf = std::numeric_limits<double>::infinity();
         const vector<double, 3> gv(value_of(g(0)), value_of(g(1)), value_of(g(2)));
+        // A policy's non-finite trial point is a rejected candidate, not a
+        // bad user parameter: the loop's checks would throw on it.
+        if (!all_finite(gv)) return S(inf);
         if (!feasible(loop.with_controller(controller(gv)))) return S(inf);
         const S j = cost(loop.with_controller(controller(g)));
         if (!is_finite(j)) return S(inf);
@@ -111,6 +114,9 @@ auto tune_impl(const L& loop, const Cost& cost, const Policy& policy, const vect
                const vector<double, 3>& upper, const tune_options& opt, const Constraint& feasible) {
     using C = tuned_controller_t<L>;
     const auto start_time = std::chrono::steady_clock::now();
+    // The start loop is the user's: its blocks (start gains, tf, limits) are
+    // checked once here, so a bad one is an error and not a cost of +inf.
+    loop.validate();
     const gain_map<3> map(lower, upper, opt.scaling);
     const box<3> zbox = map.scaled_box();
 
