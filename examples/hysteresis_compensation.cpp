@@ -16,7 +16,7 @@
 #include <sloop/hysteresis/hammerstein_plant.hpp>
 #include <sloop/loop/closed_loop.hpp>
 #include <sloop/reference/references.hpp>
-#include <sloop/sim/simulate.hpp>
+#include <sloop/loop/simulate.hpp>
 
 #include "common/compensation.hpp"
 

@@ -13,8 +13,8 @@
 #include <sloop/sim/horizon.hpp>
 #include <sloop/sim/stepper.hpp>
 #include <sloop/loop/closed_loop.hpp>
-#include <sloop/sim/run.hpp>
-#include <sloop/sim/simulate.hpp>
+#include <sloop/loop/run.hpp>
+#include <sloop/loop/simulate.hpp>
 #include <sloop/cost/ise.hpp>
 #include <sloop/io/csv.hpp>
 #include <sloop/io/trace_csv.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// The sampled-data closed loop exactly as sim/run.hpp and control/pid.hpp run
+// The sampled-data closed loop exactly as loop/run.hpp and control/pid.hpp run
 // it, as one matrix recursion X[k+1] = Phi X[k] + Gamma r[k]: ZOH plant,
 // forward-Euler integral, backward-Euler derivative filter, y[k] = C x[k] +
 // D v[k-1]. The drive's limits are ignored (small-signal: no saturation).

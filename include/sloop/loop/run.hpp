@@ -31,10 +31,14 @@ struct run_options {
 
 // Runs the loop over the horizon; obs(sample) is called once per sample.
 // Returns false (and stops) as soon as the error is no longer finite.
+// Throws std::invalid_argument for a bad block parameter or horizon.
 template <ClosedLoop L, class Observer>
 bool run(const L& loop, const horizon<double>& h, Observer&& obs, run_options opt = {}) {
     using K = typename L::scalar_type;
     constexpr int Ny = L::measured, Nc = L::commands, Nu = L::actuated;
+    // Once per run, not per step: a loop built by with_controller() (tuning)
+    // or by hand is held to the same parameter checks as closed_loop(...).
+    loop.validate();
     const long long n = h.steps();
     const auto stepper = make_stepper<K>(loop.plant, h.dt, opt.integrator);
     const auto& controller = cast_scalar<K>(loop.controller);

@@ -2,7 +2,7 @@
 // simulate(loop, horizon): the loop's signals at every sample, as a trace
 // with the columns time, reference, output, command, drive and error.
 
-#include <sloop/sim/run.hpp>
+#include <sloop/loop/run.hpp>
 
 #include <vector>
 
