@@ -48,19 +48,37 @@ endif()
 # `// expect: <regex>`. Built with SLOOP_FAILTEST_OK it must compile; without
 # it the compiler must fail with that message.
 get_target_property(SLOOP_EIGEN_INC Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+set(SLOOP_SYNTAX_CMD ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include)
+foreach(inc IN LISTS SLOOP_EIGEN_INC)
+  list(APPEND SLOOP_SYNTAX_CMD -I${inc})
+endforeach()
 file(GLOB SLOOP_FAIL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/*.cpp)
 foreach(src IN LISTS SLOOP_FAIL_TESTS)
   get_filename_component(name ${src} NAME_WE)
   file(STRINGS ${src} expect_line REGEX "^// expect: " LIMIT_COUNT 1)
   string(REGEX REPLACE "^// expect: " "" expect "${expect_line}")
-  set(cmd ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include)
-  foreach(inc IN LISTS SLOOP_EIGEN_INC)
-    list(APPEND cmd -I${inc})
-  endforeach()
+  set(cmd ${SLOOP_SYNTAX_CMD})
   add_test(NAME "compile_fail: ${name}_ok" COMMAND ${cmd} -DSLOOP_FAILTEST_OK ${src})
   add_test(NAME "compile_fail: ${name}_ko" COMMAND ${cmd} ${src})
   set_tests_properties("compile_fail: ${name}_ko" PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
 endforeach()
+
+# Each public header compiles on its own (it includes what it uses).
+file(GLOB_RECURSE SLOOP_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/sloop/*.hpp)
+foreach(header IN LISTS SLOOP_PUBLIC_HEADERS)
+  file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/include ${header})
+  add_test(NAME "headers: ${rel} compiles alone" COMMAND ${SLOOP_SYNTAX_CMD} -x c++ ${header})
+endforeach()
+
+# The include lines of include/sloop/ follow the layer order of docs/layers.md.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "layers: includes follow docs/layers.md"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME "layers: the check fails on an include against the order"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test
+                   ${PROJECT_SOURCE_DIR})
+endif()
 
 # Consumers: install into the build tree and build a project that uses
 # find_package(sloop); build another that uses add_subdirectory.
@@ -85,7 +103,6 @@ if(TARGET sloop_paper_reproduction)
 endif()
 
 # The tutorial's code blocks are the program's code (scripts/tutorial-snippets).
-find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME "docs: tutorial code blocks match examples/tutorial.cpp"
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/tutorial-snippets --check)
