@@ -1,18 +1,37 @@
 #pragma once
 // A simulated trace as CSV: t, r, y, u, v, e (components numbered when a
-// signal has more than one).
+// signal has more than one). Written for anything shaped like sloop::trace
+// (loop/simulate), so that io stays below the layers that run loops.
 
 #include <sloop/io/csv.hpp>
-#include <sloop/sim/simulate.hpp>
+
+#include <string>
+#include <type_traits>
+#include <vector>
 
 namespace sloop {
 
-template <class K, int Ny, int Nc, int Nu>
-void write_csv(const std::string& path, const trace<K, Ny, Nc, Nu>& tr) {
+// The members write_csv reads: a time series and five series of fixed-size
+// vectors, one entry per sample.
+template <class T>
+concept TraceLike = requires(const T& tr) {
+    tr.time.size();
+    tr.reference.size();
+    tr.output.size();
+    tr.command.size();
+    tr.drive.size();
+    tr.error.size();
+};
+
+template <TraceLike Trace>
+void write_csv(const std::string& path, const Trace& tr) {
     std::vector<std::string> names{"t"};
     std::vector<std::vector<double>> cols(1);
     for (const auto& t : tr.time) cols[0].push_back(value_of(t));
-    auto add = [&](const std::string& base, const auto& series, int n) {
+    auto add = [&](const std::string& base, const auto& series) {
+        using sample = typename std::remove_cvref_t<decltype(series)>::value_type;
+        constexpr int n = sample::RowsAtCompileTime;
+        static_assert(n > 0, "write_csv: the signals of a trace are fixed-size vectors");
         for (int i = 0; i < n; ++i) {
             names.push_back(n == 1 ? base : base + std::to_string(i + 1));
             std::vector<double> c;
@@ -21,11 +40,11 @@ void write_csv(const std::string& path, const trace<K, Ny, Nc, Nu>& tr) {
             cols.push_back(std::move(c));
         }
     };
-    add("r", tr.reference, Ny);
-    add("y", tr.output, Ny);
-    add("u", tr.command, Nc);
-    add("v", tr.drive, Nu);
-    add("e", tr.error, Ny);
+    add("r", tr.reference);
+    add("y", tr.output);
+    add("u", tr.command);
+    add("v", tr.drive);
+    add("e", tr.error);
     write_csv(path, names, cols);
 }
 
