@@ -65,16 +65,30 @@ template <class DU, class DY>
     return id_data{u.template cast<double>(), y.template cast<double>(), dt};
 }
 
-// Reads the named input and output columns of a CSV file (one header line).
-inline id_data read_id_data(const std::string& path, const std::vector<std::string>& input_names,
-                            const std::vector<std::string>& output_names, double dt = 1.0) {
-    const table t = read_csv(path);
+// Builds checked data from named columns of a table (read_csv, parse_csv);
+// a missing name is an error that lists the columns the table has.
+[[nodiscard]] inline id_data make_id_data(const table& t, const std::vector<std::string>& input_names,
+                                          const std::vector<std::string>& output_names, double dt = 1.0,
+                                          Eigen::Index min_samples = 2) {
     auto gather = [&](const std::vector<std::string>& names) {
         Eigen::MatrixXd m(static_cast<Eigen::Index>(t.rows()), static_cast<Eigen::Index>(names.size()));
         for (std::size_t j = 0; j < names.size(); ++j) m.col(static_cast<Eigen::Index>(j)) = t.vector_of(names[j]);
         return m;
     };
-    return make_id_data(gather(input_names), gather(output_names), dt);
+    const Eigen::MatrixXd u = gather(input_names), y = gather(output_names);
+    try {
+        return make_id_data(u, y, dt, min_samples);
+    } catch (const std::invalid_argument& e) {
+        if (t.source.empty()) throw;
+        throw std::invalid_argument(std::string(e.what()) + " (data from '" + t.source + "')");
+    }
+}
+
+// Reads the named input and output columns of a CSV file (one header line).
+inline id_data read_id_data(const std::string& path, const std::vector<std::string>& input_names,
+                            const std::vector<std::string>& output_names, double dt = 1.0,
+                            const csv_options& options = {}) {
+    return make_id_data(read_csv(path, options), input_names, output_names, dt);
 }
 
 // Writes t, the inputs and the outputs, with the given column names.

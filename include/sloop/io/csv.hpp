@@ -1,15 +1,27 @@
 #pragma once
-// CSV in and out: a trace written with one column per signal component, and
-// a numeric table read from a file with one header line (the data sets in
-// ../shared/data), with errors that say which line is wrong.
+// CSV in and out: a numeric table with one header line, read as people
+// write it (a UTF-8 byte-order mark, RFC 4180 quotes, CRLF/LF/CR line ends,
+// ',' ';' or tab separators, subnormal numbers), with errors that name the
+// file, the line and the column; and tables written so that a failed write
+// (a full disk) is an error and never leaves a truncated file in place.
 
 #include <sloop/core/types.hpp>
 
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <initializer_list>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 namespace sloop {
@@ -17,90 +29,561 @@ namespace sloop {
 struct table {
     std::vector<std::string> names;
     std::vector<std::vector<double>> columns;  // columns[j][i]: row i of column j
+    std::string source;                        // the file it was read from (for error messages), may be empty
 
     [[nodiscard]] std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
 
     [[nodiscard]] const std::vector<double>& column(const std::string& name) const {
         for (std::size_t j = 0; j < names.size(); ++j)
             if (names[j] == name) return columns[j];
-        throw std::out_of_range("table: no column named '" + name + "'");
+        throw std::out_of_range(missing_column_message(name));
     }
 
     [[nodiscard]] Eigen::VectorXd vector_of(const std::string& name) const {
         const auto& c = column(name);
         return Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size()));
     }
+
+private:
+    // Lists the columns there are, and the one the caller probably meant when
+    // the names differ only in case or surrounding blanks (the usual reasons
+    // a name that "is there" is not found).
+    [[nodiscard]] std::string missing_column_message(const std::string& name) const {
+        const auto folded = [](std::string_view s) {
+            const auto b = s.find_first_not_of(" \t");
+            const auto e = s.find_last_not_of(" \t");
+            std::string f(b == std::string_view::npos ? std::string_view{} : s.substr(b, e - b + 1));
+            for (auto& c : f) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+            return f;
+        };
+        std::string m = "table: no column named '" + name + "'";
+        if (!source.empty()) m += " in '" + source + "'";
+        if (names.empty()) return m + "; the table has no columns";
+        m += "; its " + std::to_string(names.size()) + " column" + (names.size() == 1 ? " is " : "s are ");
+        constexpr std::size_t shown = 20;
+        for (std::size_t j = 0; j < names.size() && j < shown; ++j) m += (j ? ", '" : "'") + names[j] + "'";
+        if (names.size() > shown) m += ", ...";
+        for (const auto& n : names)
+            if (folded(n) == folded(name)) return m + " (did you mean '" + n + "'?)";
+        return m;
+    }
+};
+
+struct csv_options {
+    // The cell separator: ',', ';', '\t' or '|', or 0 to detect it from the
+    // header line (whichever of ',' ';' tab occurs most often outside quotes,
+    // ',' on a tie or when there is none, i.e. a single column).
+    char separator = 0;
 };
 
 namespace detail {
-inline std::vector<std::string> split_csv_line(const std::string& line) {
-    std::vector<std::string> out;
-    std::string cell;
-    std::istringstream in(line);
-    while (std::getline(in, cell, ',')) {
-        const auto b = cell.find_first_not_of(" \t\r");
-        const auto e = cell.find_last_not_of(" \t\r");
-        out.push_back(b == std::string::npos ? std::string{} : cell.substr(b, e - b + 1));
+
+// A cell or a name as it may appear in a message: at most 40 characters,
+// control bytes written as \xNN, so that a binary cell cannot garble it.
+inline std::string printable(std::string_view s) {
+    constexpr std::size_t max = 40;
+    std::string out;
+    for (std::size_t i = 0; i < s.size() && i < max; ++i) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        if (c < 0x20 || c == 0x7f) {
+            constexpr char hex[] = "0123456789ABCDEF";
+            out += "\\x";
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        } else {
+            out += static_cast<char>(c);
+        }
     }
-    if (!line.empty() && line.back() == ',') out.emplace_back();
+    if (s.size() > max) out += "...";
     return out;
 }
-}  // namespace detail
 
-// Reads a CSV file with one header line. Every cell must be a finite number.
-inline table read_csv(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("read_csv: cannot open '" + path + "'");
-    std::string line;
-    if (!std::getline(in, line)) throw std::runtime_error("read_csv: '" + path + "' is empty");
-    table t;
-    t.names = detail::split_csv_line(line);
-    t.columns.resize(t.names.size());
-    std::size_t lineno = 1;
-    while (std::getline(in, line)) {
-        ++lineno;
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        const auto cells = detail::split_csv_line(line);
-        if (cells.size() != t.names.size())
-            throw std::runtime_error("read_csv: " + path + ":" + std::to_string(lineno) + ": expected " +
-                                     std::to_string(t.names.size()) + " cells, found " +
-                                     std::to_string(cells.size()));
-        for (std::size_t j = 0; j < cells.size(); ++j) {
-            std::size_t used = 0;
-            double v = 0;
-            try {
-                v = std::stod(cells[j], &used);
-            } catch (const std::exception&) {
-                used = 0;
+inline std::string separator_name(char sep) {
+    switch (sep) {
+        case '\t': return "tab";
+        default: return std::string("'") + sep + "'";
+    }
+}
+
+enum class number_status { ok, not_a_number, not_finite, overflow };
+
+// For a decimal literal that from_chars read in full but could not
+// represent: whether it underflows (the decimal exponent of its first
+// significant digit is negative; strtod gives +-0) rather than overflows.
+inline bool literal_underflows(std::string_view s) {
+    std::size_t i = (!s.empty() && (s[0] == '-' || s[0] == '+')) ? 1 : 0;
+    long long lead = 0;  // exponent of the first nonzero digit, before the explicit exponent
+    bool seen_point = false, seen_digit = false;
+    long long int_digits = 0, frac_zeros = 0;
+    for (; i < s.size() && s[i] != 'e' && s[i] != 'E'; ++i) {
+        if (s[i] == '.') {
+            seen_point = true;
+        } else if (!seen_digit && s[i] == '0') {
+            if (seen_point) ++frac_zeros;
+        } else {
+            if (!seen_digit) lead = seen_point ? -(frac_zeros + 1) : 0;
+            seen_digit = true;
+            if (!seen_point) ++int_digits;
+        }
+    }
+    if (int_digits > 0) lead = int_digits - 1;
+    long long exp = 0;
+    if (i < s.size()) {
+        ++i;
+        bool neg = false;
+        if (i < s.size() && (s[i] == '-' || s[i] == '+')) neg = s[i++] == '-';
+        for (; i < s.size(); ++i) exp = std::min(exp * 10 + (s[i] - '0'), 1'000'000'000'000LL);  // saturates
+        if (neg) exp = -exp;
+    }
+    return lead + exp < 0;
+}
+
+// A cell as a double, locale-independent: a leading '+' is allowed, an
+// underflowing literal reads as the +-0 or subnormal that strtod gives.
+inline number_status parse_number(std::string_view cell, double& v) {
+    const auto b = cell.find_first_not_of(" \t");
+    if (b == std::string_view::npos) return number_status::not_a_number;
+    cell = cell.substr(b, cell.find_last_not_of(" \t") - b + 1);
+    std::string_view digits = cell;
+    if (digits.size() > 1 && digits[0] == '+' && (std::isdigit(static_cast<unsigned char>(digits[1])) || digits[1] == '.'))
+        digits.remove_prefix(1);
+    const auto r = std::from_chars(digits.data(), digits.data() + digits.size(), v, std::chars_format::general);
+    if (r.ptr != digits.data() + digits.size()) return number_status::not_a_number;
+    if (r.ec == std::errc::result_out_of_range) {
+        if (!literal_underflows(digits)) return number_status::overflow;
+        v = digits[0] == '-' ? -0.0 : 0.0;
+        return number_status::ok;
+    }
+    if (r.ec != std::errc{}) return number_status::not_a_number;
+    return std::isfinite(v) ? number_status::ok : number_status::not_finite;
+}
+
+// The character set and layout of a whole file, checked before any parsing
+// so that a UTF-16 or binary file gets one clear message instead of a
+// confusing one about its first cell.
+inline std::string_view check_text(std::string_view text, const std::string& where, const char* who) {
+    const auto starts = [&](std::initializer_list<unsigned char> bom) {
+        if (text.size() < bom.size()) return false;
+        std::size_t i = 0;
+        for (auto c : bom)
+            if (static_cast<unsigned char>(text[i++]) != c) return false;
+        return true;
+    };
+    if (starts({0xEF, 0xBB, 0xBF})) text.remove_prefix(3);  // UTF-8 byte-order mark (Excel, Notepad)
+    else if (starts({0xFF, 0xFE}) || starts({0xFE, 0xFF}))
+        throw std::runtime_error(std::string(who) + ": '" + where + "' is UTF-16 text (byte-order mark " +
+                                 (starts({0xFF, 0xFE}) ? "FF FE" : "FE FF") +
+                                 "); sloop reads UTF-8 or ASCII CSV, save the file as UTF-8");
+    std::size_t line = 1;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const auto c = static_cast<unsigned char>(text[i]);
+        if (c == '\n' || (c == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) ++line;
+        if ((c >= 0x20 && c != 0x7f) || c == '\t' || c == '\n' || c == '\r') continue;
+        const std::string at = std::string(who) + ": " + where + ":" + std::to_string(line) + ": ";
+        if (c == 0)
+            throw std::runtime_error(at + "a NUL byte: this is UTF-16 text without a byte-order mark or a binary "
+                                          "file; sloop reads UTF-8 or ASCII CSV text");
+        const bool gzip = starts({0x1F, 0x8B});
+        throw std::runtime_error(at + "control byte " + printable(text.substr(i, 1)) + ": this is a binary file" +
+                                 (gzip ? " (gzip-compressed: decompress it first)" : "") + ", not CSV text");
+    }
+    return text;
+}
+
+// One record: a line, or several when a quoted field holds line breaks.
+struct csv_record {
+    std::vector<std::string> fields;
+    std::size_t line = 0;  // where the record starts, from 1
+};
+
+class csv_scanner {
+public:
+    csv_scanner(std::string_view text, const std::string& where, const char* who)
+        : s_(text), where_(where), who_(who) {}
+
+    void set_separator(char sep) { sep_ = sep; }
+    [[nodiscard]] char separator() const { return sep_; }
+
+    // Lines of nothing but blanks are skipped wherever they are.
+    void skip_blank_lines() {
+        for (;;) {
+            std::size_t i = pos_;
+            while (i < s_.size() && (s_[i] == ' ' || s_[i] == '\t')) ++i;
+            if (i >= s_.size()) {
+                pos_ = i;
+                return;
             }
-            if (used == 0 || used != cells[j].size() || !std::isfinite(v))
-                throw std::runtime_error("read_csv: " + path + ":" + std::to_string(lineno) + ": cell '" +
-                                         cells[j] + "' in column '" + t.names[j] + "' is not a finite number");
-            t.columns[j].push_back(v);
+            if (s_[i] != '\n' && s_[i] != '\r') return;
+            pos_ = i;
+            end_line();
+        }
+    }
+
+    // The separator of the next record: the most frequent of ',' ';' tab
+    // outside quotes, ',' when there is none or on a tie.
+    [[nodiscard]] char detect_separator() const {
+        std::array<std::size_t, 3> n{};
+        bool quoted = false;
+        for (std::size_t i = pos_; i < s_.size(); ++i) {
+            const char c = s_[i];
+            if (c == '"') quoted = !quoted;  // a doubled quote toggles twice
+            else if (quoted) continue;
+            else if (c == '\n' || c == '\r') break;
+            else if (c == ',') ++n[0];
+            else if (c == ';') ++n[1];
+            else if (c == '\t') ++n[2];
+        }
+        const auto best = static_cast<std::size_t>(std::max_element(n.begin(), n.end()) - n.begin());
+        return n[best] == 0 ? ',' : ",;\t"[best];
+    }
+
+    // The next non-blank record; false at the end of the text.
+    bool next(csv_record& r) {
+        skip_blank_lines();
+        r.fields.clear();
+        r.line = line_;
+        if (pos_ >= s_.size()) return false;
+        for (;;) {
+            std::string field;
+            skip_blanks();
+            if (pos_ < s_.size() && s_[pos_] == '"') {
+                read_quoted(field, r.fields.size() + 1);
+            } else {
+                const std::size_t b = pos_;
+                while (pos_ < s_.size() && s_[pos_] != sep_ && s_[pos_] != '\n' && s_[pos_] != '\r') ++pos_;
+                field.assign(s_.substr(b, pos_ - b));
+                while (!field.empty() && is_blank(field.back())) field.pop_back();
+            }
+            r.fields.push_back(std::move(field));
+            if (pos_ < s_.size() && s_[pos_] == sep_) {
+                ++pos_;
+                continue;
+            }
+            end_line();
+            return true;
+        }
+    }
+
+    [[nodiscard]] std::string at(std::size_t line) const {
+        return std::string(who_) + ": " + where_ + ":" + std::to_string(line) + ": ";
+    }
+
+private:
+    [[nodiscard]] bool is_blank(char c) const { return c == ' ' || (c == '\t' && sep_ != '\t'); }
+    void skip_blanks() {
+        while (pos_ < s_.size() && is_blank(s_[pos_])) ++pos_;
+    }
+    // One line break: LF, CRLF or a lone CR.
+    void end_line() {
+        if (pos_ >= s_.size()) return;
+        if (s_[pos_] == '\r' && pos_ + 1 < s_.size() && s_[pos_ + 1] == '\n') ++pos_;
+        ++pos_;
+        ++line_;
+    }
+    // RFC 4180: "" inside quotes is one quote; separators and line breaks
+    // inside quotes belong to the field.
+    void read_quoted(std::string& field, std::size_t column) {
+        const std::size_t opened = line_;
+        ++pos_;
+        for (;;) {
+            if (pos_ >= s_.size())
+                throw std::runtime_error(at(opened) + "column " + std::to_string(column) +
+                                         ": a quoted field is never closed (a '\"' is missing)");
+            const char c = s_[pos_];
+            if (c == '"') {
+                if (pos_ + 1 < s_.size() && s_[pos_ + 1] == '"') {
+                    field += '"';
+                    pos_ += 2;
+                    continue;
+                }
+                ++pos_;
+                break;
+            }
+            if (c == '\n' || (c == '\r' && (pos_ + 1 >= s_.size() || s_[pos_ + 1] != '\n'))) ++line_;
+            field += c;
+            ++pos_;
+        }
+        skip_blanks();
+        if (pos_ < s_.size() && s_[pos_] != sep_ && s_[pos_] != '\n' && s_[pos_] != '\r')
+            throw std::runtime_error(at(line_) + "column " + std::to_string(column) + ": '" +
+                                     printable(s_.substr(pos_, 1)) +
+                                     "' after a closing quote (a quote inside a quoted field is written \"\")");
+    }
+
+    std::string_view s_;
+    const std::string& where_;
+    const char* who_;
+    std::size_t pos_ = 0, line_ = 1;
+    char sep_ = ',';
+};
+
+inline table parse_csv_text(std::string_view text, const std::string& where, const csv_options& options,
+                            const char* who) {
+    const char sep = options.separator;
+    if (sep != 0 && sep != ',' && sep != ';' && sep != '\t' && sep != '|')
+        throw std::invalid_argument(std::string(who) + ": csv_options::separator is '" + printable({&sep, 1}) +
+                                    "'; expected ',', ';', '\\t', '|' or 0 (detect)");
+    if (text.empty()) throw std::runtime_error(std::string(who) + ": '" + where + "' is empty");
+    text = check_text(text, where, who);
+    csv_scanner in(text, where, who);
+    in.skip_blank_lines();
+    in.set_separator(sep != 0 ? sep : in.detect_separator());
+    csv_record rec;
+    if (!in.next(rec)) throw std::runtime_error(std::string(who) + ": '" + where + "' is empty (no header line)");
+    table t;
+    t.source = where;
+    t.names = std::move(rec.fields);
+    for (std::size_t j = 0; j < t.names.size(); ++j)
+        for (std::size_t k = 0; k < j; ++k)
+            if (t.names[j] == t.names[k])
+                throw std::runtime_error(in.at(rec.line) + "columns " + std::to_string(k + 1) + " and " +
+                                         std::to_string(j + 1) + " are both named '" + printable(t.names[j]) + "'");
+    t.columns.resize(t.names.size());
+    while (in.next(rec)) {
+        const auto& cells = rec.fields;
+        if (cells.size() != t.names.size())
+            throw std::runtime_error(in.at(rec.line) + "expected " + std::to_string(t.names.size()) +
+                                     " cells, found " + std::to_string(cells.size()) + " (separator " +
+                                     separator_name(in.separator()) + ")");
+        for (std::size_t j = 0; j < cells.size(); ++j) {
+            double v = 0;
+            const auto st = parse_number(cells[j], v);
+            if (st == number_status::ok) {
+                t.columns[j].push_back(v);
+                continue;
+            }
+            std::string m = in.at(rec.line) + "column " + std::to_string(j + 1) + " ('" + printable(t.names[j]) + "'): ";
+            if (cells[j].find_first_not_of(" \t") == std::string::npos) {
+                m += "the cell is empty";
+            } else {
+                m += "cell '" + printable(cells[j]) + "' ";
+                if (st == number_status::not_finite) m += "is not a finite number";
+                else if (st == number_status::overflow) m += "is out of the range of a double (above 1.8e308 in magnitude)";
+                else m += "is not a number";
+                if (st == number_status::not_a_number && in.separator() != ',' && cells[j].find(',') != std::string::npos)
+                    m += " (sloop reads '.' as the decimal point, not ',')";
+            }
+            throw std::runtime_error(m);
         }
     }
     return t;
 }
 
-// Writes named columns of equal length.
-inline void write_csv(const std::string& path, const std::vector<std::string>& names,
-                      const std::vector<std::vector<double>>& columns) {
+// A double in the shortest form that reads back to the same bits.
+inline std::string_view format_number(double v, std::array<char, 32>& buf) {
+    const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+    return {buf.data(), static_cast<std::size_t>(r.ptr - buf.data())};
+}
+
+// A name that read_csv would not give back as it is gets RFC 4180 quotes:
+// separators of any kind (so that detection still finds ','), quotes, line
+// breaks, blanks at either end, an empty name, a leading byte-order mark.
+inline void append_name(std::string& out, const std::string& name) {
+    const bool quote = name.empty() || name.find_first_of(",;\t|\"\r\n") != std::string::npos ||
+                       name.front() == ' ' || name.back() == ' ' || name.rfind("\xEF\xBB\xBF", 0) == 0;
+    if (!quote) {
+        out += name;
+        return;
+    }
+    out += '"';
+    for (char c : name) {
+        if (c == '"') out += '"';
+        out += c;
+    }
+    out += '"';
+}
+
+inline void check_columns(const std::vector<std::string>& names, const std::vector<std::vector<double>>& columns,
+                          const char* who) {
     if (names.size() != columns.size())
-        throw std::invalid_argument("write_csv: one name per column is needed");
-    for (const auto& c : columns)
-        if (c.size() != columns.front().size())
-            throw std::invalid_argument("write_csv: all columns must have the same length");
-    std::ofstream out(path);
-    if (!out) throw std::runtime_error("write_csv: cannot write '" + path + "'");
-    out.precision(17);
-    for (std::size_t j = 0; j < names.size(); ++j) out << (j ? "," : "") << names[j];
-    out << '\n';
+        throw std::invalid_argument(std::string(who) + ": one name per column is needed (" +
+                                    std::to_string(names.size()) + " names, " + std::to_string(columns.size()) +
+                                    " columns)");
+    if (names.empty()) throw std::invalid_argument(std::string(who) + ": at least one column is needed");
+    for (std::size_t j = 0; j < columns.size(); ++j)
+        if (columns[j].size() != columns.front().size())
+            throw std::invalid_argument(std::string(who) + ": all columns must have the same length (column '" +
+                                        printable(names[j]) + "' has " + std::to_string(columns[j].size()) +
+                                        " rows, column '" + printable(names[0]) + "' " +
+                                        std::to_string(columns[0].size()) + ")");
+    for (const auto& n : names)
+        for (char c : n)
+            if ((static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
+                throw std::invalid_argument(std::string(who) + ": column name '" + printable(n) +
+                                            "' holds a control character, which read_csv rejects");
+}
+
+// Formats the table in pieces of about 64 KiB and hands each to sink, so a
+// long trace never needs its whole text in memory.
+template <class Sink>
+void format_table(const std::vector<std::string>& names, const std::vector<std::vector<double>>& columns, Sink&& sink) {
+    std::string chunk;
+    chunk.reserve(1 << 16);
+    for (std::size_t j = 0; j < names.size(); ++j) {
+        if (j) chunk += ',';
+        append_name(chunk, names[j]);
+    }
+    chunk += '\n';
+    std::array<char, 32> buf{};
     const std::size_t n = columns.empty() ? 0 : columns.front().size();
     for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t j = 0; j < columns.size(); ++j) out << (j ? "," : "") << columns[j][i];
-        out << '\n';
+        for (std::size_t j = 0; j < columns.size(); ++j) {
+            if (j) chunk += ',';
+            chunk += format_number(columns[j][i], buf);
+        }
+        chunk += '\n';
+        if (chunk.size() >= (1 << 16) - 1024) {
+            sink(std::string_view(chunk));
+            chunk.clear();
+        }
     }
-    if (!out) throw std::runtime_error("write_csv: writing '" + path + "' failed");
+    if (!chunk.empty()) sink(std::string_view(chunk));
+}
+
+inline std::string errno_text(int e) { return std::error_code(e, std::generic_category()).message(); }
+
+// A file written whole or not at all: the text goes to a temporary file in
+// the target's folder (same file system, so the rename is atomic) that
+// replaces the target only once every write, the flush and the close have
+// succeeded. A target that exists and is not a regular file (a device such
+// as /dev/full or /dev/stdout, a pipe) is written directly, still checked.
+class replacing_file {
+public:
+    replacing_file(const std::string& path, const char* who) : who_(who), path_(path) {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        fs::path target = path;
+        if (fs::is_symlink(target, ec)) {
+            const auto resolved = fs::weakly_canonical(target, ec);
+            if (!ec) target = resolved;  // replace the file the link names, keep the link
+        }
+        const auto st = fs::status(target, ec);
+        if (fs::is_directory(st)) throw std::runtime_error(std::string(who_) + ": '" + path_ + "' is a folder");
+        if (fs::exists(st) && !fs::is_regular_file(st)) {
+            file_ = std::fopen(target.string().c_str(), "wb");
+            if (!file_) fail("cannot write", errno);
+            return;
+        }
+        target_ = target;
+        if (fs::exists(st)) {
+            // A read-only file stays read-only (rename would replace it); a
+            // writable one keeps its permissions.
+            if ((st.permissions() & fs::perms::owner_write) == fs::perms::none)
+                throw std::runtime_error(std::string(who_) + ": cannot write '" + path_ + "': the file is read-only");
+            perms_ = st.permissions();
+        }
+        const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+        std::random_device rd;
+        std::uniform_int_distribution<unsigned long long> any;
+        for (int attempt = 0; attempt < 16 && !file_; ++attempt) {
+            char suffix[24];
+            std::snprintf(suffix, sizeof suffix, "%016llx", any(rd));
+            temp_ = folder / ("." + target.filename().string() + ".tmp-" + suffix);
+            // "x": exclusive creation, so two writers never share a temporary file
+            file_ = std::fopen(temp_.string().c_str(), "wbx");
+            if (file_) break;
+            const int err = errno;
+            temp_.clear();  // not ours: never removed
+            if (err != EEXIST) fail("cannot write", err, " (in folder '" + folder.string() + "')");
+        }
+        if (!file_) fail("cannot create a temporary file for", EEXIST);
+    }
+    replacing_file(const replacing_file&) = delete;
+    replacing_file& operator=(const replacing_file&) = delete;
+    ~replacing_file() { discard(); }
+
+    void write(std::string_view s) {
+        if (s.empty()) return;
+        if (std::fwrite(s.data(), 1, s.size(), file_) != s.size()) fail("writing", errno);
+    }
+
+    void commit() {
+        if (std::fflush(file_) != 0) fail("writing", errno);
+        if (std::ferror(file_)) fail("writing", EIO);
+        std::FILE* f = file_;
+        file_ = nullptr;
+        if (std::fclose(f) != 0) fail("closing", errno);
+        if (temp_.empty()) return;
+        std::error_code ec;
+        if (perms_ != std::filesystem::perms::unknown) std::filesystem::permissions(temp_, perms_, ec);
+        std::filesystem::rename(temp_, target_, ec);
+        if (ec) fail("cannot replace", ec.value());
+        temp_.clear();
+    }
+
+private:
+    void discard() noexcept {
+        if (file_) std::fclose(file_);
+        file_ = nullptr;
+        if (!temp_.empty()) {
+            std::error_code ec;
+            std::filesystem::remove(temp_, ec);
+            temp_.clear();
+        }
+    }
+    [[noreturn]] void fail(const char* what, int err, const std::string& more = {}) {
+        const std::string m = std::string(who_) + ": " + what + " '" + path_ + "'" + more + ": " + errno_text(err);
+        discard();
+        throw std::runtime_error(m);
+    }
+
+    const char* who_;
+    std::string path_;
+    std::filesystem::path target_, temp_;
+    std::filesystem::perms perms_ = std::filesystem::perms::unknown;
+    std::FILE* file_ = nullptr;
+};
+
+// Text written whole or not at all (see replacing_file); who names the caller.
+inline void write_text_file(const std::string& path, std::string_view text, const char* who) {
+    replacing_file f(path, who);
+    f.write(text);
+    f.commit();
+}
+
+}  // namespace detail
+
+// Parses CSV text held in memory; source names it in error messages.
+[[nodiscard]] inline table parse_csv(std::string_view text, const std::string& source = "<text>",
+                                     const csv_options& options = {}) {
+    return detail::parse_csv_text(text, source, options, "parse_csv");
+}
+
+// Reads a CSV file with one header line; every other non-blank line holds
+// one finite number per column. The header may be quoted, the file may start
+// with a UTF-8 byte-order mark and end its lines with LF, CRLF or CR.
+[[nodiscard]] inline table read_csv(const std::string& path, const csv_options& options = {}) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw std::runtime_error("read_csv: cannot open '" + path + "': it is a folder, not a file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("read_csv: cannot open '" + path + "': " + detail::errno_text(errno));
+    std::string text;
+    char buf[1 << 16];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (in.bad()) throw std::runtime_error("read_csv: reading '" + path + "' failed");
+    return detail::parse_csv_text(text, path, options, "read_csv");
+}
+
+// The text write_csv writes: a header, then one line per row, numbers in the
+// shortest form that reads back to the same double.
+[[nodiscard]] inline std::string format_csv(const std::vector<std::string>& names,
+                                            const std::vector<std::vector<double>>& columns) {
+    detail::check_columns(names, columns, "format_csv");
+    std::string out;
+    detail::format_table(names, columns, [&](std::string_view s) { out += s; });
+    return out;
+}
+
+// Writes named columns of equal length. The file is replaced only when the
+// whole table has been written (see detail::replacing_file); any failure is
+// a std::runtime_error that names the file and the reason.
+inline void write_csv(const std::string& path, const std::vector<std::string>& names,
+                      const std::vector<std::vector<double>>& columns) {
+    detail::check_columns(names, columns, "write_csv");
+    detail::replacing_file f(path, "write_csv");
+    detail::format_table(names, columns, [&](std::string_view s) { f.write(s); });
+    f.commit();
 }
 
 }  // namespace sloop
