@@ -7,6 +7,13 @@
 // hysteresis compensation. Writes CSV traces, the figures and report.md.
 //
 //   sloop_paper_reproduction [--out report] [--rate 100000] [--reference both] [--quick]
+//
+// The report is built in a temporary folder beside --out and moved into
+// place at the end, replacing an earlier report whole; an interrupted run
+// (Ctrl-C, SIGTERM) or a failed one leaves no report. Exit codes: 0 done,
+// 1 a stage failed, 2 a bad option or an unusable --out (one line on
+// stderr), the plotting script's status when it failed, and death by the
+// signal that interrupted the run.
 
 #include "common/compensation.hpp"
 #include "common/experiment.hpp"
@@ -27,12 +34,26 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct options {
-    std::string out = "report";
-    double rate = 100e3;            // scenario B sample rate, Hz
-    std::string reference = "both";  // pwm, duty or both
-    bool quick = false;              // reduced sizes (the test of the main job)
-};
+using options = paper::run_options;
+
+// A CSV file of the report; a failed write (a full disk) is an error of
+// --out, exit code 2, like an unwritable folder found at the start.
+void save_csv(const fs::path& folder, const std::string& name, const std::vector<std::string>& names,
+          const std::vector<std::vector<double>>& columns) {
+    try {
+        write_csv((folder / name).string(), names, columns);
+    } catch (const std::runtime_error& e) {
+        throw paper::usage_error(e.what());
+    }
+}
+template <class Trace>
+void save_csv(const fs::path& folder, const std::string& name, const Trace& tr) {
+    try {
+        write_csv((folder / name).string(), tr);
+    } catch (const std::runtime_error& e) {
+        throw paper::usage_error(e.what());
+    }
+}
 
 std::vector<double> col(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
@@ -73,29 +94,79 @@ std::vector<double> continuous_step_response(const Loop& loop, double amplitude,
     return y;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-    options opt;
+// The options, checked before anything is computed: a bad value, an
+// unknown flag or a stray argument is exit code 2 with one line.
+int parse_options(int argc, char** argv, options& opt) {
     CLI::App app{"sloop: the paper's method end to end (Sung, Lee & Lee, piezo actuator PID control)"};
-    app.add_option("--out", opt.out, "folder for report.md, figures and CSV traces")->capture_default_str();
-    app.add_option("--rate", opt.rate, "sample rate of the digital loop in scenario B, Hz")
-        ->check(CLI::Range(1e3, 1e7))
+    app.add_option("--out", opt.out, "folder for report.md, figures and CSV traces (replaced whole by a rerun)")
+        ->capture_default_str();
+    // CLI::Range lets NaN through (NaN compares false with both ends), so
+    // the rate is checked by check_options below as well.
+    app.add_option("--rate", opt.rate, "sample rate of the digital loop in scenario B, Hz, 1e3 to 1e7")
         ->capture_default_str();
     app.add_option("--reference", opt.reference, "reference tracked in stage 5: pwm, duty or both")
         ->check(CLI::IsMember({"pwm", "duty", "both"}))
         ->capture_default_str();
     app.add_flag("--quick", opt.quick, "reduced sizes: shorter records, coarser maps (for tests)");
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help
+        throw paper::usage_error(paper::one_line(e.what()) + " (see --help)");
+    }
+    paper::check_options(opt);
+    return -1;
+}
 
-    const fs::path out = opt.out;
-    fs::create_directories(out);
+int run(const options& opt, paper::interruption& watch);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    // First, before any thread exists: SIGINT/SIGTERM/SIGHUP go to the
+    // watcher thread, which removes the unfinished report.
+    auto& watch = paper::interruption::start();
+    // An interrupted run ends by its signal, not with an error of its own
+    // (a write into the removed folder fails while the watcher finishes).
+    const auto unless_interrupted = [&](const char* note = "; no report was written") {
+        if (watch.interrupted_by() != 0) watch.end_interrupted(note);
+    };
+    int code = 0;
+    try {
+        options opt;
+        if (const int done = parse_options(argc, argv, opt); done >= 0) return done;
+        code = run(opt, watch);
+    } catch (const paper::usage_error& e) {
+        unless_interrupted();
+        code = paper::exit_usage;
+        std::fprintf(stderr, "sloop_paper_reproduction: %s\n", paper::one_line(e.what()).c_str());
+    } catch (const paper::child_failure& e) {
+        unless_interrupted();
+        std::fprintf(stderr, "sloop_paper_reproduction: %s; no report was written\n", paper::one_line(e.what()).c_str());
+        const int sig = e.status.signal;
+        if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) paper::interruption::die_by(sig);
+        code = e.status.exit_code > 0 ? e.status.exit_code : paper::exit_failure;
+    } catch (const std::exception& e) {
+        unless_interrupted();
+        code = paper::exit_failure;
+        std::fprintf(stderr, "sloop_paper_reproduction: %s\n", paper::one_line(e.what()).c_str());
+    }
+    unless_interrupted(code == 0 ? "; the report was complete and is in place" : "; no report was written");
+    std::fflush(stdout);
+    return code;
+}
+
+namespace {
+
+int run(const options& opt, paper::interruption& watch) {
+    paper::staged_folder stage(opt.out, &watch);
+    const fs::path out = stage.path();
     paper::report_writer rep(out);
     paper::stage_log log(6);
     const double dt_b = 1.0 / opt.rate;
     const auto T = paper::converter;
-    std::printf("sloop paper reproduction -> %s (scenario B at %.0f kHz%s)\n", out.string().c_str(), opt.rate / 1e3,
-                opt.quick ? ", quick" : "");
+    std::printf("sloop paper reproduction -> %s (scenario B at %.0f kHz%s)\n", stage.destination().string().c_str(),
+                opt.rate / 1e3, opt.quick ? ", quick" : "");
 
     // ---------------------------------------------------------------- 1
     log.begin("experiment: 90 V, 100 Hz triangle into the Table 1 actuator with hysteresis, 2 nm sensor noise");
@@ -116,8 +187,8 @@ int main(int argc, char** argv) {
     const auto table1 = paper::describe(paper::plant());
     const double fit = fit_percent(rf.model, rf.x0, rec.voltage, rec.measured);
     const Eigen::VectorXd y_model = simulate_output(rf.model, rf.x0, rec.voltage);
-    write_csv((out / "experiment.csv").string(), {"t_s", "voltage_V", "measured_m", "noise_free_m", "model_m"},
-              {t_id, col(rec.voltage), col(rec.measured), col(rec.noise_free), col(y_model)});
+    save_csv(out, "experiment.csv", {"t_s", "voltage_V", "measured_m", "noise_free_m", "model_m"},
+             {t_id, col(rec.voltage), col(rec.measured), col(rec.noise_free), col(y_model)});
     log.done("fit " + paper::fmt("%.2f", fit) + " %, poles " + paper::fmt("%.1f", id_sum.p1.real()) + " and " +
              paper::fmt("%.0f", id_sum.p2.real()) + " rad/s (Table 1: -344.3, -56674)");
     rep.identification(table1, id_sum, fit, rf.evaluations, dt_id, n_id);
@@ -164,7 +235,7 @@ int main(int argc, char** argv) {
         const auto save = [&](const std::string& name, const std::vector<stability_point>& pts) {
             std::vector<double> a, b, s;
             for (const auto& p : pts) a.push_back(p.g1), b.push_back(p.g2), s.push_back(p.stable ? 1.0 : 0.0);
-            write_csv((out / name).string(), {"kp", "kd", "stable"}, {a, b, s});
+            save_csv(out, name, {"kp", "kd", "stable"}, {a, b, s});
         };
         save("stability_continuous.csv", stability_map(base, &pid<double>::kp, kp, &pid<double>::kd, kd));
         bar.update(1);
@@ -248,8 +319,8 @@ int main(int argc, char** argv) {
             const auto j = std::min(tr.size() - 1, static_cast<std::size_t>(k * dt_s / dt_b));
             yb.push_back(tr.output[j](0));
         }
-        write_csv((out / "step_responses.csv").string(), {"t_s", "nominal_m", "paper_m", "sloop_a_m", "sloop_b_m"},
-                  {t, yn, yo, ya, yb});
+        save_csv(out, "step_responses.csv", {"t_s", "nominal_m", "paper_m", "sloop_a_m", "sloop_b_m"},
+                 {t, yn, yo, ya, yb});
     }
 
     // ---------------------------------------------------------------- 5
@@ -260,8 +331,8 @@ int main(int argc, char** argv) {
         const auto open = closed_loop(r, paper::open_loop_command{}, paper::drive(), paper::plant());
         const auto tr = simulate(loop, h_track);
         const auto to = simulate(open, h_track);
-        write_csv((out / (std::string(name) + "_controlled.csv")).string(), tr);
-        write_csv((out / (std::string(name) + "_uncontrolled.csv")).string(), to);
+        save_csv(out, std::string(name) + "_controlled.csv", tr);
+        save_csv(out, std::string(name) + "_uncontrolled.csv", to);
         rep.tracking({name, ise(loop, h_track), ise(open, h_track), rms(tr), rms(to), rail_fraction(tr)});
     };
     if (opt.reference != "duty") track("pwm", paper::pwm_reference());
@@ -293,8 +364,8 @@ int main(int argc, char** argv) {
             t.push_back(a.time[k]), r.push_back(a.reference[k](0)), ya.push_back(a.output[k](0));
             yb.push_back(b.output[k](0)), yl.push_back(lin.output[k](0));
         }
-        write_csv((out / "compensation.csv").string(), {"t_s", "reference_m", "pid_m", "pid_ff_m", "linear_m"},
-                  {t, r, ya, yb, yl});
+        save_csv(out, "compensation.csv", {"t_s", "reference_m", "pid_m", "pid_ff_m", "linear_m"},
+                 {t, r, ya, yb, yl});
         rep.compensation(fitted.fit_percent, {{"PID alone", rms(a), ise(closed_loop(biased, c, paper::drive(), plain), h)},
                                               {"PID + inverse PI", rms(b), ise(closed_loop(biased, c, paper::drive(), compensated), h)},
                                               {"no hysteresis (reference)", rms(lin), ise(closed_loop(biased, c, paper::drive(), paper::plant()), h)}});
@@ -302,8 +373,20 @@ int main(int argc, char** argv) {
                  " nm with the feed-forward");
     }
 
-    rep.finish(opt.rate, opt.quick);
-    paper::plot("paper_report.py", out.string());
-    std::printf("report: %s (%.1f s in all)\n", (out / "report.md").string().c_str(), log.total_seconds());
+    // The figures first, then report.md, which links only those drawn; a
+    // plot that was interrupted or failed ends the run without a report.
+    const auto drawn = paper::plot("paper_report.py", out.string());
+    if (drawn.started && !drawn.ok()) throw paper::child_failure("plotting: python3 paper_report.py " + drawn.describe(), drawn);
+    try {
+        rep.finish(opt.rate, opt.quick);
+    } catch (const std::runtime_error& e) {
+        throw paper::usage_error(e.what());
+    }
+    stage.commit();
+    std::printf("report: %s (%.1f s in all%s)\n", (stage.destination() / "report.md").string().c_str(),
+                log.total_seconds(),
+                rep.missing_figures() ? paper::fmt(", %d figures not drawn", rep.missing_figures()).c_str() : "");
     return 0;
 }
+
+}  // namespace

@@ -3,10 +3,11 @@
 // volts-per-metre converter of Table 3 and the 0..180 V amplifier limit,
 // and Table 2's gains (Sung, Lee & Lee, piezo actuator PID control).
 
+#include "progress.hpp"
+
 #include <sloop/sloop.hpp>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -69,17 +70,27 @@ struct open_loop_command {
 };
 static_assert(sloop::Controller<open_loop_command>);
 
-// Runs a plotting script from examples/plots when python3 and matplotlib
-// are there; a plot is never required, so a missing tool is only reported.
-inline void plot(const std::string& script, const std::string& folder) {
+// Runs a plotting script from examples/plots with python3, given the folder
+// as an argument (an argument vector: no shell ever reads the folder name,
+// so quotes, $(...) or ; in it are only characters). A plot is never
+// required: a missing script or python3 is reported and skipped. The status
+// says how the script ended, for a caller that must not go on after an
+// interrupted or failed plot (the main job).
+inline child_status plot(const std::string& script, const std::string& folder) {
     const std::string path = std::string(SLOOP_SOURCE_DIR) + "/examples/plots/" + script;
     if (!std::filesystem::exists(path)) {
         std::printf("(plot skipped: %s not found)\n", path.c_str());
-        return;
+        return {};
     }
-    const std::string cmd = "/usr/bin/python3 '" + path + "' '" + folder + "'";
-    if (std::system(cmd.c_str()) != 0)
-        std::printf("(plot skipped: '%s' failed; is python3-matplotlib installed?)\n", cmd.c_str());
+    const child_status st = run_program({"python3", path, folder});
+    if (!st.started)
+        std::printf("(plot skipped: python3 %s)\n", st.describe().c_str());
+    else if (st.signal)
+        std::printf("(plot interrupted: python3 %s %s)\n", script.c_str(), st.describe().c_str());
+    else if (!st.ok())
+        std::printf("(plot failed: python3 %s %s; is python3-matplotlib installed?)\n", script.c_str(),
+                    st.describe().c_str());
+    return st;
 }
 
 }  // namespace paper

@@ -1,6 +1,7 @@
 #pragma once
 // report.md of the main job: one section per stage, its tables, its figures
-// and a paragraph on what the numbers mean, filled in from the run.
+// and a paragraph on what the numbers mean, filled in from the run; written
+// last, once the figures are drawn, and checked like every other write.
 
 #include "experiment.hpp"
 
@@ -10,6 +11,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -154,14 +157,13 @@ public:
         rows_c_ = std::move(rows);
     }
 
+    // Writes report.md, after the figures have been drawn (or not): a figure
+    // that is not in the folder is named as not drawn instead of linked, so
+    // the report never shows a figure that does not exist. Every write is
+    // checked; a failure is a std::runtime_error.
     void finish(double rate, bool quick) {
-        std::ofstream f(folder_ / "report.md");
-        f << "# sloop: the paper end to end\n\n"
-          << "Sung, Lee & Lee, *A Method of Hysteresis Modeling and Traction Control for a Piezoelectric "
-             "Actuator*, redone with sloop by `scripts/reproduce`"
-          << (quick ? " (quick run: reduced sizes)" : "") << fmt(", scenario B sampled at %.0f kHz.", rate / 1e3)
-          << " Every figure below is drawn from the CSV files beside this report.\n\n"
-          << section_[0] << section_[1] << "![Stability maps](stability_maps.png)\n\n";
+        std::ostringstream f;
+        f << section_[0] << section_[1] << "![Stability maps](stability_maps.png)\n\n";
         f << (any_sampled_stable_ ? "" : "**Neither of Table 2's gain sets survives sampling.** ")
           << "The paper's analysis is continuous. With an ideal derivative the direct path through it, "
              "`T kd C B` (about 1.8e5 for the nominal gains), is absorbed algebraically and the loop is stable. "
@@ -190,10 +192,25 @@ public:
                                            "error outweighs the hysteresis it removes.\n\n"));
         }
         f << "![Hysteresis compensation](fig_compensation.png)\n";
+        int figures = 0;
+        missing_figures_ = 0;
+        const std::string body = resolve_figures(f.str(), figures, missing_figures_);
+        std::string head = std::string("# sloop: the paper end to end\n\n") +
+                           "Sung, Lee & Lee, *A Method of Hysteresis Modeling and Traction Control for a Piezoelectric "
+                           "Actuator*, redone with sloop by `scripts/reproduce`" +
+                           (quick ? " (quick run: reduced sizes)" : "") +
+                           fmt(", scenario B sampled at %.0f kHz.", rate / 1e3) +
+                           " Every figure below is drawn from the CSV files beside this report.\n\n";
+        if (missing_figures_ > 0)
+            head += fmt("**%d of the %d figures were not drawn**: they need python3 with matplotlib and numpy; "
+                        "`python3 examples/plots/paper_report.py <this folder>` draws them from the CSV files.\n\n",
+                        missing_figures_, figures);
+        sloop::detail::write_text_file((folder_ / "report.md").string(), head + body, "report_writer");
     }
+    [[nodiscard]] int missing_figures() const { return missing_figures_; }
 
 private:
-    void write_tuning(std::ofstream& f) const {
+    void write_tuning(std::ostream& f) const {
         f << "## 4. Tuning\n\n### Scenario A: the paper's continuous loop\n\n"
           << fmt("Ideal PID, exact ISE of the 100 Hz, 1.5 um PWM over %.0f ms (piecewise-constant reference, "
                  "modal sums), Nelder-Mead inside kp 0.1..20, ki 1..1e4, kd 0.1..5 (bounds that contain Table 2).\n\n",
@@ -230,7 +247,7 @@ private:
           << "![Fig. 11: step responses](fig11_step_responses.png)\n\n";
     }
 
-    void write_tracking(std::ofstream& f) const {
+    void write_tracking(std::ostream& f) const {
         f << "## 5. Tracking\n\nThe scenario B loop with its tuned gains on the paper's references, beside the "
              "actuator driven open loop (reference times T, no feedback).\n\n"
           << "| reference | ISE closed [m^2 s] | ISE open [m^2 s] | error RMS closed [nm] | open [nm] | drive on a rail [%] |\n"
@@ -249,6 +266,26 @@ private:
         }
     }
 
+    // Each markdown image line "![caption](file)" whose file is not in the
+    // folder becomes a line saying so.
+    std::string resolve_figures(const std::string& text, int& figures, int& missing) const {
+        std::istringstream in(text);
+        std::string out, line;
+        while (std::getline(in, line)) {
+            const auto open = line.find("](");
+            if (line.rfind("![", 0) == 0 && open != std::string::npos && line.back() == ')') {
+                ++figures;
+                const std::string file = line.substr(open + 2, line.size() - open - 3);
+                if (!std::filesystem::exists(folder_ / file)) {
+                    ++missing;
+                    line = "*Figure not drawn: " + line.substr(2, open - 2) + " (`" + file + "`).*";
+                }
+            }
+            out += line + "\n";
+        }
+        return out;
+    }
+
     std::filesystem::path folder_;
     std::string section_[2];
     std::vector<tuning_row> rows_a_, rows_b_;
@@ -256,6 +293,7 @@ private:
     std::vector<compensation_row> rows_c_;
     double horizon_a_ = 0, dt_b_ = 0, tf_b_ = 0, fit_pi_ = 0;
     bool any_sampled_stable_ = false;
+    int missing_figures_ = 0;
 };
 
 }  // namespace paper

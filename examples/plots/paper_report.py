@@ -141,4 +141,13 @@ def main(folder):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "report")
+    # The main job runs this with an argument vector (no shell): the folder
+    # arrives as one argument whatever characters its name holds.
+    if len(sys.argv) > 2:
+        print("usage: paper_report.py [report-folder]", file=sys.stderr)
+        sys.exit(2)
+    target = sys.argv[1] if len(sys.argv) > 1 else "report"
+    if not pathlib.Path(target).is_dir():
+        print(f"paper_report.py: {target!r} is not a folder", file=sys.stderr)
+        sys.exit(2)
+    main(target)
