@@ -1,5 +1,7 @@
-// Routh-Hurwitz and Jury against textbook examples with known root counts
-// and against the numeric roots (companion-matrix eigenvalues).
+// Routh-Hurwitz and Jury against textbook examples with known root counts,
+// against the numeric roots (companion-matrix eigenvalues), and the cases of
+// issues 14 and 17 (special cases, scaling, hand-built bad polynomials).
+// routh_property_test.cpp holds the randomized sweep.
 #include <catch2/catch.hpp>
 
 #include <sloop/analysis/jury.hpp>
@@ -7,6 +9,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 using namespace sloop;
@@ -136,4 +141,114 @@ TEST_CASE("Jury agrees with numeric roots", "[jury]") {
         CHECK((numeric_counts(p).inside == 4) == jury(p).stable);
     }
     CHECK_FALSE(jury(std::array<double, 3>{1, 0, 1}).stable);  // roots +-j on the circle
+}
+
+TEST_CASE("Routh-Hurwitz counts on the special cases of issue 14 (item 4)", "[routh]") {
+    // Each gave wrong counts from the epsilon method (a tiny epsilon cancels
+    // later, or a row that should be zero is not): truth by construction.
+    const auto a = routh_hurwitz(std::array<double, 6>{1, 0, 0, 2, 0, 1});  // s^5 + 2 s^2 + 1
+    CHECK(a.rhp == 2);
+    CHECK(a.on_axis == 0);
+    CHECK(a.epsilon_used);
+    CHECK(numeric_counts(std::array<double, 6>{1, 0, 0, 2, 0, 1}).rhp == 2);
+    const std::array<double, 7> b6{1, 4, 1, 4, 3, 3, 1};
+    const auto b = routh_hurwitz(b6);
+    CHECK(b.rhp == 2);
+    CHECK(b.on_axis == 0);
+    CHECK(numeric_counts(b6).rhp == 2);
+    // (s + 1)^2 (s^2 + 4)(s^2 + 9)(s^4 + s^3 + 2 s^2 + 2 s + 3): four roots on
+    // the axis, the quartic's two in the right half-plane (it alone: (2, 0)).
+    std::vector<double> p{1};
+    auto times = [&p](std::vector<double> f) {
+        std::vector<double> r(p.size() + f.size() - 1, 0.0);
+        for (std::size_t i = 0; i < p.size(); ++i)
+            for (std::size_t j = 0; j < f.size(); ++j) r[i + j] += p[i] * f[j];
+        p = r;
+    };
+    for (const auto& f : std::vector<std::vector<double>>{{1, 1}, {1, 1}, {1, 0, 4}, {1, 0, 9}, {1, 1, 2, 2, 3}}) times(f);
+    std::array<double, 11> d10{};
+    std::copy(p.begin(), p.end(), d10.begin());
+    const auto c = routh_hurwitz(d10);
+    CHECK(c.rhp == 2);
+    CHECK(c.on_axis == 4);
+    CHECK(c.auxiliary_used);
+    CHECK_FALSE(c.stable);
+    const auto q = routh_hurwitz(std::array<double, 5>{1, 1, 2, 2, 3});
+    CHECK(q.rhp == 2);
+    CHECK(q.on_axis == 0);
+    // the display table shows the zero row replaced by the auxiliary derivative:
+    // the row of s^4 (index 6) is 4 times the s^4 coefficients of the row above
+    CHECK(c.table[7][0] == Approx(4.0 * c.table[6][0]));
+}
+
+TEST_CASE("Routh-Hurwitz is scale-free (issue 14 item 7)", "[routh]") {
+    // 1e200 (s + 1)^3 overflowed the table and answered unstable.
+    const auto a = routh_hurwitz(std::array<double, 4>{1e200, 3e200, 3e200, 1e200});
+    CHECK(a.stable);
+    CHECK(a.rhp == 0);
+    const auto t = routh_hurwitz(std::array<double, 4>{1e-300, 3e-300, 3e-300, 1e-300});
+    CHECK(t.stable);
+    // the epsilon case scaled by 1e300 and 1e-300 keeps its two right roots
+    for (double k : {1e300, 1e-300, 0x1p1000, 0x1p-1070}) {
+        std::array<double, 6> e{1, 2, 2, 4, 11, 10};
+        for (auto& v : e) v *= k;
+        const auto r = routh_hurwitz(e);
+        INFO("scale " << k);
+        CHECK(r.rhp == 2);
+        CHECK(r.on_axis == 0);
+    }
+    // table entries are in the caller's scale: row s^1 of s^3 + 2s^2 + 3s + 4 is 1
+    const auto d = routh_hurwitz(std::array<double, 4>{0x1p600, 0x1p601, 3 * 0x1p600, 0x1p602});
+    CHECK(d.table[2][0] == Approx(0x1p600));
+}
+
+TEST_CASE("Routh-Hurwitz and Jury reject bad hand-built polynomials (issue 17)", "[routh][jury][errors]") {
+    // A degree past the capacity read and wrote past the table (ASan); -1 was "stable".
+    polynomial<5> big;
+    big.degree = 7;
+    CHECK_THROWS_WITH(routh_hurwitz(big), Catch::Matchers::Contains("routh_hurwitz: degree = 7") &&
+                                              Catch::Matchers::Contains("<= 5"));
+    CHECK_THROWS_AS(jury(big), std::invalid_argument);
+    polynomial<5> neg;
+    neg.degree = -1;
+    CHECK_THROWS_WITH(routh_hurwitz(neg), Catch::Matchers::Contains("degree = -1"));
+    CHECK_THROWS_AS(jury(neg), std::invalid_argument);
+    CHECK_THROWS_AS(neg.trim(), std::invalid_argument);
+    // NaN compares false with everything: a table of NaN has no sign change
+    polynomial<3> nan;
+    nan.degree = 3;
+    nan.c = {NAN, NAN, NAN, NAN};
+    CHECK_THROWS_WITH(routh_hurwitz(nan), Catch::Matchers::Contains("c[0] = nan"));
+    CHECK_THROWS_AS(jury(nan), std::invalid_argument);
+    polynomial<3> inf;
+    inf.degree = 3;
+    inf.c = {1, 2, std::numeric_limits<double>::infinity(), 1};
+    CHECK_THROWS_WITH(routh_hurwitz(inf), Catch::Matchers::Contains("c[2] = inf"));
+    CHECK_THROWS_AS(routh_hurwitz(std::array<double, 3>{1, NAN, 1}), std::invalid_argument);
+    // the zero polynomial: every z is a root, no verdict (jury answered "stable")
+    CHECK_THROWS_AS(jury(std::array<double, 3>{0, 0, 0}), std::domain_error);
+    CHECK_THROWS_AS(routh_hurwitz(std::array<double, 3>{0, 0, 0}), std::domain_error);
+    polynomial<4> zero;
+    zero.degree = 4;
+    CHECK_THROWS_AS(jury(zero), std::domain_error);
+    // a constant has no roots: stable, in both tests
+    CHECK(jury(std::array<double, 1>{3.0}).stable);
+    CHECK(routh_hurwitz(std::array<double, 1>{-2.0}).stable);
+}
+
+TEST_CASE("Jury is exact next to the unit circle", "[jury]") {
+    // A root at 1 - m in a cluster (0.999, 0.998): the double recursion divides
+    // by 1 - k^2 and called every m <= 1e-7 unstable. The coefficients round
+    // (complex products), but a root 1e-10 inside stays inside: the cluster's
+    // spacing 1e-3 keeps the rounding's effect on it near 1e-16 / 1e-6.
+    using c = std::complex<double>;
+    for (double m : {1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
+        INFO("distance to the circle " << m);
+        CHECK(jury(from_roots<5>({c{1 - m, 0}, c{0.999, 0}, c{0.998, 0}, c{-0.5, 0}})).stable);
+        CHECK_FALSE(jury(from_roots<5>({c{1 + m, 0}, c{0.999, 0}, c{0.998, 0}, c{-0.5, 0}})).stable);
+        CHECK_FALSE(jury(from_roots<5>({c{-1 - m, 0}, c{0.999, 0}, c{0.998, 0}, c{-0.5, 0}})).stable);
+    }
+    const auto r = jury(from_roots<4>({c{0.5, 0}, c{-0.3, 0.4}, c{-0.3, -0.4}}));
+    // last / lead of z^3 - ... : the product of the roots (0.5 * 0.25) with the sign (-1)^3
+    CHECK(r.reflection[0] == Approx(-0.125));
 }

@@ -5,9 +5,12 @@
 #include <sloop/analysis/sampled_stable.hpp>
 #include <sloop/loop/closed_loop.hpp>
 #include <sloop/reference/references.hpp>
-#include <sloop/sim/simulate.hpp>
+#include <sloop/loop/simulate.hpp>
 
 #include "paper_loop.hpp"
+
+#include <cmath>
+#include <random>
 
 using namespace sloop;
 using sloop_test::make_pid;
@@ -58,4 +61,47 @@ TEST_CASE("sampled_stable agrees with the Jury test and with simulation", "[samp
             if (!st) CHECK(!(last < 1e-3));
         }
     }
+}
+
+TEST_CASE("Jury on the sampled polynomial agrees next to the unit circle (issue 14 item 6)", "[sampled][jury]") {
+    // Stable loops whose spectral radius is within 5e-5 of 1 (a slow
+    // integrator pole next to the plant's slow pole, sampled at 1 or 10 us).
+    // Before, the Faddeev-LeVerrier coefficients and the Jury recursion in
+    // double called 40 of these 240 unstable, some 5.5e-7 inside the circle.
+    // Now the polynomial comes from the eigenvalues and Jury runs exactly;
+    // what is left is the coefficients' rounding, which decides only within
+    // about 1e-9 of the circle (measured: 2 of 240, both closer than 8.4e-10).
+    std::mt19937_64 g(5);
+    auto u = [&g](double a, double b) { return std::uniform_real_distribution<double>(a, b)(g); };
+    step<double> s;
+    int in_band = 0, agree = 0, tried = 0;
+    while (in_band < 240 && tried < 5000) {
+        ++tried;
+        pid<double> c;
+        c.kp = u(0.05, 3.0);
+        c.ki = std::pow(10.0, u(-3, 3));
+        if (u(0, 1) < 0.5) {
+            c.kd = std::pow(10.0, u(-7, -4));
+            c.tf = std::pow(10.0, u(-5, -3));
+        }
+        const double dt = u(0, 1) < 0.5 ? 1e-6 : 1e-5;
+        const auto loop = closed_loop(s, c, gain<double>{sloop_test::converter}, sloop_test::paper_plant());
+        const double rho = sampled_spectral_radius(loop, dt);
+        if (!(rho > 1 - 5e-5 && rho < 1 - 1e-10)) continue;
+        ++in_band;
+        const bool j = jury(sampled_characteristic_polynomial(loop, dt)).stable;
+        agree += j;
+        INFO("kp " << c.kp << " ki " << c.ki << " kd " << c.kd << " tf " << c.tf << " dt " << dt << ": 1 - rho = " << 1 - rho);
+        if (1 - rho >= 1e-8) CHECK(j);
+    }
+    CHECK(in_band == 240);
+    CHECK(agree >= 236);
+    // and outside: radius just above 1 is unstable for both
+    pid<double> c;
+    c.kp = 1.0;
+    c.ki = -1.0;  // a negative integral gain puts a root just outside z = 1
+    const auto out = closed_loop(s, c, gain<double>{sloop_test::converter}, sloop_test::paper_plant());
+    CHECK(sampled_spectral_radius(out, 1e-6) > 1.0);
+    CHECK_FALSE(sampled_stable(out, 1e-6));
+    CHECK_FALSE(jury(sampled_characteristic_polynomial(out, 1e-6)).stable);
 }

@@ -3,6 +3,7 @@
 // the unit circle? The stability test of a sampled-data loop's characteristic
 // polynomial in z, without computing a root.
 
+#include <sloop/analysis/exact_polynomial.hpp>
 #include <sloop/analysis/polynomial.hpp>
 
 namespace sloop {
@@ -15,32 +16,21 @@ struct jury_result {
     std::array<double, N + 1> reflection{};
 };
 
+// Exact for the coefficients as given (integer arithmetic, see
+// exact_polynomial.hpp): in double the recursion divides by 1 - k^2 and lost
+// the verdict for a root 1e-7 inside the circle next to two at 0.999 and
+// 0.998. Throws std::invalid_argument for a degree outside 0..N or a
+// non-finite coefficient, std::domain_error for the zero polynomial (every z
+// is a root).
 template <int N>
 [[nodiscard]] jury_result<N> jury(polynomial<N> p) {
+    detail::check_polynomial(p, "jury");
     p.trim();
+    if (p.degree == 0 && p.c[0] == 0.0)
+        throw std::domain_error("jury: the zero polynomial has every z as a root; no stability verdict exists");
     jury_result<N> r;
     r.degree = p.degree;
-    std::array<double, N + 1> a = p.c;  // highest first
-    int n = p.degree;
-    r.stable = true;
-    for (int step = 0; n > 0; ++step, --n) {
-        const double lead = a[0], last = a[static_cast<std::size_t>(n)];
-        if (lead == 0.0) {
-            r.stable = false;
-            break;
-        }
-        const double k = last / lead;
-        r.reflection[static_cast<std::size_t>(step)] = k;
-        if (!(std::abs(k) < 1.0)) {
-            r.stable = false;
-            break;
-        }
-        // (p(z) - k z^n p(1/z)) / lead, degree n-1
-        std::array<double, N + 1> b{};
-        for (int i = 0; i < n; ++i)
-            b[static_cast<std::size_t>(i)] = a[static_cast<std::size_t>(i)] - k * a[static_cast<std::size_t>(n - i)];
-        a = b;
-    }
+    r.stable = p.degree == 0 || detail::exact::exact_schur_cohn(p.c.data(), p.degree, r.reflection.data());
     return r;
 }
 

@@ -2,10 +2,8 @@
 // Closed-loop poles of the continuous linear loop: eigenvalues of the exact
 // closed-loop matrix after balancing (active states only).
 
+#include <sloop/analysis/eigenvalues.hpp>
 #include <sloop/loop/linear_loop.hpp>
-#include <sloop/sim/expm.hpp>
-
-#include <Eigen/Eigenvalues>
 
 #include <complex>
 #include <limits>
@@ -26,19 +24,13 @@ struct pole_set {
 
 template <int N>
 [[nodiscard]] pole_set<N> model_poles(const linear_loop_model<N>& m) {
-    matrix<double, N, N> a = m.A;
-    detail::balance_in_place<double, N>(a);
-    using dm = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
-    const dm act = a.topLeftCorner(m.n, m.n);
-    const Eigen::EigenSolver<dm> es(act, false);
-    if (es.info() != Eigen::Success) throw std::runtime_error("closed_loop_poles: eigenvalues did not converge");
     pole_set<N> r;
     r.n = m.n;
-    for (int i = 0; i < m.n; ++i) r.p[static_cast<std::size_t>(i)] = es.eigenvalues()(i);
+    r.p = detail::balanced_eigenvalues<N>(m.A, m.n, "closed_loop_poles");
     // insertion sort, slowest (rightmost) pole first
-    for (std::size_t i = 1; i < r.p.size(); ++i)
-        for (std::size_t j = i; j > 0 && r.p[j].real() > r.p[j - 1].real() && static_cast<int>(j) < r.n; --j)
-            std::swap(r.p[j], r.p[j - 1]);
+    for (int i = 1; i < r.n; ++i)
+        for (int j = i; j > 0 && r.p[static_cast<std::size_t>(j)].real() > r.p[static_cast<std::size_t>(j - 1)].real(); --j)
+            std::swap(r.p[static_cast<std::size_t>(j)], r.p[static_cast<std::size_t>(j - 1)]);
     return r;
 }
 

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <complex>
 #include <cstddef>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace sloop {
 
@@ -30,6 +32,10 @@ struct polynomial {
     // Drops exactly-zero leading coefficients (a loop whose top coefficient
     // cancels has fewer poles).
     void trim() {
+        // A hand-built degree outside 0..N would index past c: a real check.
+        if (degree < 0 || degree > N)
+            throw std::invalid_argument("polynomial::trim: degree = " + std::to_string(degree) +
+                                        ", expected 0 <= degree <= " + std::to_string(N) + " (the capacity)");
         int lead = 0;
         while (lead < degree && c[static_cast<std::size_t>(lead)] == 0.0) ++lead;
         if (lead == 0) return;
@@ -39,6 +45,33 @@ struct polynomial {
     }
 };
 
+namespace detail {
+
+// "who: name = value, expected ..." (the library's message form, docs/errors.md).
+[[nodiscard]] inline std::invalid_argument analysis_argument_error(const std::string& who, const std::string& name,
+                                                                   double value, const std::string& expected) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", value);
+    return std::invalid_argument(who + ": " + name + " = " + buf + ", expected " + expected);
+}
+
+// What every consumer of a hand-built polynomial checks first: a degree
+// within 0..capacity (else c is read out of bounds) and finite coefficients
+// (NaN compares false with everything, so a table of NaN would pass as
+// "no sign change").
+template <int N>
+void check_polynomial(const polynomial<N>& p, const char* who) {
+    if (p.degree < 0 || p.degree > N)
+        throw analysis_argument_error(who, "degree", p.degree,
+                                      "0 <= degree <= " + std::to_string(N) + " (the polynomial's capacity)");
+    for (int k = 0; k <= p.degree; ++k)
+        if (!std::isfinite(p.c[static_cast<std::size_t>(k)]))
+            throw analysis_argument_error(who, "c[" + std::to_string(k) + "]", p.c[static_cast<std::size_t>(k)],
+                                          "a finite coefficient");
+}
+
+}  // namespace detail
+
 // A coefficient array (highest first) as a polynomial; leading zeros are dropped.
 template <std::size_t M>
 [[nodiscard]] polynomial<static_cast<int>(M) - 1> make_polynomial(const std::array<double, M>& coeffs) {
@@ -46,8 +79,7 @@ template <std::size_t M>
     polynomial<static_cast<int>(M) - 1> p;
     p.c = coeffs;
     p.degree = static_cast<int>(M) - 1;
-    for (double v : coeffs)
-        if (!std::isfinite(v)) throw std::invalid_argument("polynomial: a coefficient is not finite");
+    detail::check_polynomial(p, "make_polynomial");
     p.trim();
     return p;
 }
@@ -56,6 +88,8 @@ template <std::size_t M>
 template <int N, int A, int B>
 [[nodiscard]] polynomial<N> poly_multiply(const polynomial<A>& a, const polynomial<B>& b) {
     static_assert(A + B <= N, "poly_multiply: the product does not fit the result's capacity");
+    if (a.degree < 0 || a.degree > A || b.degree < 0 || b.degree > B)
+        throw std::invalid_argument("poly_multiply: a factor's degree is outside 0..its capacity");
     polynomial<N> r;
     r.degree = a.degree + b.degree;
     for (int i = 0; i <= a.degree; ++i)
@@ -66,6 +100,8 @@ template <int N, int A, int B>
 // a + b, aligned at the constant term.
 template <int N>
 [[nodiscard]] polynomial<N> poly_add(const polynomial<N>& a, const polynomial<N>& b) {
+    if (a.degree < 0 || a.degree > N || b.degree < 0 || b.degree > N)
+        throw std::invalid_argument("poly_add: a term's degree is outside 0..its capacity");
     polynomial<N> r;
     r.degree = a.degree > b.degree ? a.degree : b.degree;
     for (int k = 0; k <= a.degree; ++k) r.c[static_cast<std::size_t>(r.degree - a.degree + k)] += a[k];

@@ -3,16 +3,21 @@
 // continuous loop is stable. The characteristic polynomial is affine in that
 // gain, p0 + g p1, so stability can change only where a root crosses the
 // imaginary axis (s = 0, s = j w) or passes through infinity (the leading
-// coefficient vanishes): those gains are found exactly, then each piece
-// between them is classified by Routh-Hurwitz.
+// coefficient vanishes): those gains are found, then each piece between them
+// is classified by Routh-Hurwitz. The crossing frequencies are the positive
+// real roots of a polynomial built from p0 and p1 in exact integer
+// arithmetic and isolated by Sturm bisection, so none is lost however stiff
+// the loop (a floating-point companion matrix loses every root but the
+// largest when they span many decades).
 
 #include <sloop/analysis/characteristic_polynomial.hpp>
+#include <sloop/analysis/exact_polynomial.hpp>
 #include <sloop/analysis/routh_hurwitz.hpp>
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
+#include <complex>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace sloop {
@@ -22,17 +27,25 @@ struct gain_interval {
 };
 
 struct stable_gain_set {
-    // The interval that holds the loop's present gain; NaN when that gain is unstable.
-    double lower = std::numeric_limits<double>::quiet_NaN();
-    double upper = std::numeric_limits<double>::quiet_NaN();
+    // The interval that holds the loop's present gain. When that gain is not
+    // stable it is the empty interval lower = +inf, upper = -inf (no value
+    // lies between), never NaN, and contains_current is false.
+    double lower = std::numeric_limits<double>::infinity();
+    double upper = -std::numeric_limits<double>::infinity();
     bool contains_current = false;
     std::vector<gain_interval> intervals;  // the whole stable set, a union of open intervals
+    // No value of the gain makes the loop stable (the others held).
+    [[nodiscard]] bool empty() const { return intervals.empty(); }
 };
 
 namespace detail {
 
 inline bool is_pid_gain(double pid<double>::*g) {
     return g == &pid<double>::kp || g == &pid<double>::ki || g == &pid<double>::kd;
+}
+
+inline const char* pid_gain_name(double pid<double>::*g) {
+    return g == &pid<double>::kp ? "kp" : g == &pid<double>::ki ? "ki" : g == &pid<double>::kd ? "kd" : "?";
 }
 
 template <class L>
@@ -50,100 +63,111 @@ linear_structure structure_for(double pid<double>::*g) {
     return st;
 }
 
-}  // namespace detail
+// p(jw) = R(w) + j I(w) in exact integers (a common power-of-two scale),
+// from coefficients highest first at degree n.
+inline void exact_axis_parts(const double* p, int n, exact::big_poly& re, exact::big_poly& im) {
+    const std::vector<exact::big_int> k = exact::scaled_integers(p, n + 1);
+    re.assign(static_cast<std::size_t>(n + 1), exact::big_int{});
+    im.assign(static_cast<std::size_t>(n + 1), exact::big_int{});
+    for (int m = 0; m <= n; ++m) {
+        const exact::big_int& v = k[static_cast<std::size_t>(n - m)];
+        const bool minus = (m / 2) % 2 == 1;
+        (m % 2 == 0 ? re : im)[static_cast<std::size_t>(m)] = minus ? -v : v;
+    }
+    exact::trim_poly(re);
+    exact::trim_poly(im);
+}
 
-template <class L>
-[[nodiscard]] stable_gain_set stable_interval(const L& loop, double pid<double>::*g) {
-    if (!detail::is_pid_gain(g)) throw std::invalid_argument("stable_interval: the gain must be kp, ki or kd");
-    constexpr int N = linear_loop_size<L>;
-    const auto st = detail::structure_for<L>(g);
-    auto poly_at = [&](double v) {
-        polynomial<N> p = characteristic_polynomial(detail::with_gain(loop, g, v), st);
-        polynomial<N> full;  // aligned at full capacity so p0 and p1 share positions
-        full.degree = N;
-        for (int k = 0; k <= p.degree; ++k) full.c[static_cast<std::size_t>(N - p.degree + k)] = p[k];
-        return full;
-    };
-    const polynomial<N> p0 = poly_at(0.0);
-    polynomial<N> p1 = poly_at(1.0);
-    for (int k = 0; k <= N; ++k) p1.c[static_cast<std::size_t>(k)] -= p0[k];
+inline exact::big_poly poly_product(const exact::big_poly& a, const exact::big_poly& b) {
+    if (a.empty() || b.empty()) return {};
+    exact::big_poly r(a.size() + b.size() - 1);
+    for (std::size_t i = 0; i < a.size(); ++i)
+        for (std::size_t j = 0; j < b.size(); ++j) r[i + j] = r[i + j] + a[i] * b[j];
+    exact::trim_poly(r);
+    return r;
+}
+
+// Every gain at which p0 + g p1 (both highest first, degree n) has a root at
+// s = 0, on the imaginary axis, or at infinity (its degree drops). Not a
+// template: one copy whatever the loop size.
+inline std::vector<double> axis_crossing_gains(const double* p0, const double* p1, int n) {
     std::vector<double> cand;
     auto root_of = [&](double a0, double a1) {
-        if (a1 != 0.0) cand.push_back(-a0 / a1);
+        if (a1 != 0.0) cand.push_back(-a0 / a1 + 0.0);  // + 0.0: no -0 endpoint
     };
-    root_of(p0[N], p1[N]);  // root at s = 0
+    root_of(p0[n], p1[n]);  // root at s = 0
     int top = 0;
-    while (top < N && p0[top] == 0.0 && p1[top] == 0.0) ++top;
+    while (top < n && p0[top] == 0.0 && p1[top] == 0.0) ++top;
     root_of(p0[top], p1[top]);  // degree drop
-    // p(jw) = R(w) + j I(w); a crossing needs R0 I1 - R1 I0 = 0 (odd in w).
-    // Coefficients lowest power of w first: (j w)^m = j^m w^m.
-    std::array<double, N + 1> r0{}, i0{}, r1{}, i1{};
-    for (int k = 0; k <= N; ++k) {
-        const int m = N - k;
-        const double sgn = (m / 2) % 2 == 0 ? 1.0 : -1.0;
-        auto& R0 = r0[static_cast<std::size_t>(m)];
-        auto& I0 = i0[static_cast<std::size_t>(m)];
-        auto& R1 = r1[static_cast<std::size_t>(m)];
-        auto& I1 = i1[static_cast<std::size_t>(m)];
-        if (m % 2 == 0) {
-            R0 = sgn * p0[k];
-            R1 = sgn * p1[k];
-        } else {
-            I0 = sgn * p0[k];
-            I1 = sgn * p1[k];
+    // A root s = j w, w > 0, for some real g needs Im(p0(jw) conj(p1(jw))) = 0:
+    // h(w) = R0 I1 - R1 I0, odd in w, h(w) = w q(w^2). q is exact, so its
+    // positive roots are exactly the candidate frequencies of these coefficients.
+    exact::big_poly r0, i0, r1, i1;
+    exact_axis_parts(p0, n, r0, i0);
+    exact_axis_parts(p1, n, r1, i1);
+    exact::big_poly h = poly_product(r0, i1);
+    const exact::big_poly b = poly_product(r1, i0);
+    if (h.size() < b.size()) h.resize(b.size());
+    for (std::size_t k = 0; k < b.size(); ++k) h[k] = h[k] - b[k];
+    exact::trim_poly(h);
+    exact::big_poly q;
+    for (std::size_t k = 1; k < h.size(); k += 2) q.push_back(h[k]);
+    exact::trim_poly(q);
+    for (const long double mu : exact::positive_real_roots(q)) {
+        const long double w = std::sqrt(mu);
+        const std::complex<long double> s(0.0L, w);
+        std::complex<long double> v0 = 0.0L, v1 = 0.0L;
+        for (int k = 0; k <= n; ++k) {
+            v0 = v0 * s + static_cast<long double>(p0[k]);
+            v1 = v1 * s + static_cast<long double>(p1[k]);
         }
-    }
-    std::array<double, 2 * N + 1> h{};
-    for (int a = 0; a <= N; ++a)
-        for (int b = 0; b <= N; ++b)
-            h[static_cast<std::size_t>(a + b)] += r0[static_cast<std::size_t>(a)] * i1[static_cast<std::size_t>(b)] -
-                                                  r1[static_cast<std::size_t>(a)] * i0[static_cast<std::size_t>(b)];
-    // h(w) = w q(w^2): q has coefficient h[2j+1] at mu^j; positive real roots mu.
-    std::array<double, N + 1> q{};
-    int qd = -1;
-    for (int j = 0; 2 * j + 1 <= 2 * N; ++j) {
-        q[static_cast<std::size_t>(j)] = h[static_cast<std::size_t>(2 * j + 1)];
-        if (q[static_cast<std::size_t>(j)] != 0.0) qd = j;
-    }
-    using cmat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
-    if (qd >= 1) {
-        // Companion matrix of q / q[qd], scaled by powers of a typical root size.
-        cmat comp = cmat::Zero(qd, qd);
-        for (int i = 1; i < qd; ++i) comp(i, i - 1) = 1.0;
-        for (int i = 0; i < qd; ++i) comp(i, qd - 1) = -q[static_cast<std::size_t>(i)] / q[static_cast<std::size_t>(qd)];
-        const Eigen::EigenSolver<cmat> es(comp, false);
-        for (int i = 0; i < qd; ++i) {
-            const std::complex<double> z = es.eigenvalues()(i);
-            if (!(z.real() > 0.0) || std::abs(z.imag()) > 1e-6 * std::abs(z)) continue;
-            long double mu = z.real();
-            for (int it = 0; it < 8; ++it) {  // Newton polish in extended precision
-                long double f = 0.0L, df = 0.0L;
-                for (int j = qd; j >= 0; --j) {
-                    df = df * mu + f;
-                    f = f * mu + static_cast<long double>(q[static_cast<std::size_t>(j)]);
-                }
-                if (df == 0.0L) break;
-                mu -= f / df;
-            }
-            if (!(mu > 0.0L)) continue;
-            const std::complex<long double> s(0.0L, std::sqrt(mu));
-            std::complex<long double> v0 = 0.0L, v1 = 0.0L;
-            for (int k = 0; k <= N; ++k) {
-                v0 = v0 * s + static_cast<long double>(p0[k]);
-                v1 = v1 * s + static_cast<long double>(p1[k]);
-            }
-            if (std::norm(v1) == 0.0L) continue;
-            const long double gv = -(v0.real() * v1.real() + v0.imag() * v1.imag()) / std::norm(v1);
-            const long double resid = std::abs(v0 + gv * v1);
-            if (resid <= 1e-6L * (std::abs(v0) + std::abs(gv * v1))) cand.push_back(static_cast<double>(gv));
-        }
+        const long double n1 = std::norm(v1);
+        // p1(jw) = 0: no gain moves this root (p0(jw) = 0 too, or no root at jw)
+        if (!(n1 > 0.0L) || !std::isfinite(static_cast<double>(n1))) continue;
+        const long double gv = -(v0.real() * v1.real() + v0.imag() * v1.imag()) / n1;
+        if (std::isfinite(static_cast<double>(gv))) cand.push_back(static_cast<double>(gv) + 0.0);
     }
     std::sort(cand.begin(), cand.end());
     cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+    return cand;
+}
+
+}  // namespace detail
+
+// Throws std::invalid_argument when g is not kp, ki or kd or any gain of the
+// loop (the present value of g included) is not finite; std::domain_error
+// when varying g gives an improper loop (kd with tf == 0 and D != 0).
+template <class L>
+[[nodiscard]] stable_gain_set stable_interval(const L& loop, double pid<double>::*g) {
+    if (!detail::is_pid_gain(g)) throw std::invalid_argument("stable_interval: the gain must be kp, ki or kd");
+    const double now = loop.controller.*g;
+    if (!std::isfinite(now))
+        throw detail::analysis_argument_error("stable_interval", detail::pid_gain_name(g), now,
+                                              "a finite present value of the gain that is varied");
+    detail::check_linear_loop<L>();
+    detail::check_pid(loop.controller);
+    constexpr int N = linear_loop_size<L>;
+    const auto st = detail::structure_for<L>(g);
+    const pid<double>& c = loop.controller;
+    const bool integ = c.ki != 0.0 || st.force_integrator;
+    const bool has_d = c.kd != 0.0 || st.force_filter;
+    detail::check_proper<L>(loop, has_d, c.tf, "stable_interval");
+    const auto pt = plant_transfer(loop);
+    // p(g) = dc den + (nc0 + g nc1) num: p0 and p1 assembled apart (p(1) - p(0)
+    // would cancel the large den terms and leave their rounding in p1).
+    const pid<double> c0 = detail::with_gain(loop, g, 0.0).controller;
+    const auto ctl0 = detail::pid_transfer(c0.kp, c0.ki, c0.kd, c0.tf, integ, has_d);
+    const auto ctl1 = detail::pid_transfer(g == &pid<double>::kp ? 1.0 : 0.0, g == &pid<double>::ki ? 1.0 : 0.0,
+                                           g == &pid<double>::kd ? 1.0 : 0.0, c.tf, integ, has_d);
+    const std::array<double, N + 1> p0 = detail::loop_polynomial_full<N>(ctl0.den, ctl0.num, pt.den, pt.num, true);
+    const std::array<double, N + 1> p1 = detail::loop_polynomial_full<N>(ctl1.den, ctl1.num, pt.den, pt.num, false);
+    const std::vector<double> cand = detail::axis_crossing_gains(p0.data(), p1.data(), N);
     auto stable_at = [&](double v) {
         polynomial<N> p;
         p.degree = N;
-        for (int k = 0; k <= N; ++k) p.c[static_cast<std::size_t>(k)] = p0[k] + v * p1[k];
+        for (int k = 0; k <= N; ++k) p.c[static_cast<std::size_t>(k)] = p0[static_cast<std::size_t>(k)] + v * p1[static_cast<std::size_t>(k)];
+        for (double x : p.c)
+            if (!std::isfinite(x)) return false;
         p.trim();
         if (p.degree == 0 && p.c[0] == 0.0) return false;
         return routh_hurwitz(p).stable;
@@ -159,10 +183,9 @@ template <class L>
         if (std::isinf(lo) && std::isinf(hi)) mid = 0.0;
         else if (std::isinf(lo)) mid = hi - std::max(1.0, std::abs(hi));
         else if (std::isinf(hi)) mid = lo + std::max(1.0, std::abs(lo));
-        else mid = 0.5 * (lo + hi);
+        else mid = 0.5 * lo + 0.5 * hi;
         if (stable_at(mid)) out.intervals.push_back({lo, hi});
     }
-    const double now = loop.controller.*g;
     for (const auto& iv : out.intervals)
         if (now > iv.lower && now < iv.upper) {
             out.lower = iv.lower;
