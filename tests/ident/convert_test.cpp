@@ -5,6 +5,11 @@
 
 #include <sloop/ident/convert.hpp>
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <array>
+
 using namespace sloop;
 
 namespace {
@@ -74,6 +79,48 @@ TEST_CASE("d2c refuses a real pole at z <= 0", "[ident][d2c][errors]") {
     d.A(1, 1) = 0.4;
     d.dt = 0.0;
     CHECK_THROWS_AS(d2c(d), std::invalid_argument);
+}
+
+TEST_CASE("d2c says why a mode that decayed below rounding cannot be recovered", "[ident][d2c][errors]") {
+    // Issue 14: the paper's fast pole (-56674 rad/s) decays to e^-283 over
+    // dt = 5 ms and to e^-567 over 10 ms. Ad then carries no trace of it; its
+    // eigenvalue comes out as rounding noise of either sign. The former d2c
+    // threw "no real logarithm" for a noise eigenvalue <= 0, returned NaN
+    // poles at 5 ms and wrong ones (-311 and -4647 rad/s) at 10 ms.
+    const auto p = paper_plant();
+    for (double dt : {1e-3, 5e-3, 1e-2, 0.1}) {
+        CAPTURE(dt);
+        const auto d = c2d(p, dt);
+        CHECK_THROWS_AS(d2c(d), std::domain_error);
+        CHECK_THROWS_WITH(d2c(d), Catch::Contains("decayed below rounding") && Catch::Contains("shorter sample time"));
+    }
+    // A model given directly with the eigenvalue -1.9e-16 (what an unbalanced
+    // eigensolver reported for such a mode): the same explanation, not "no
+    // real logarithm", and the message names the eigenvalue.
+    discrete_state_space<double, 2, 1, 1> d;
+    d.A << 0.5, 1.0, 0.0, -1.9e-16;
+    d.B << 1, 1;
+    d.C << 1, 0;
+    d.dt = 0.01;
+    CHECK_THROWS_WITH(d2c(d), Catch::Contains("-1.9e-16") && Catch::Contains("decayed below rounding"));
+}
+
+TEST_CASE("d2c recovers a fast pole that decayed to 5e-13 but not below rounding", "[ident][d2c]") {
+    // At dt = 0.5 ms the fast pole decays to e^-28 = 4.9e-13 per sample,
+    // twenty times the rounding level of Ad (2.4e-14): still recoverable.
+    // Rounding of a few ulps of ||Ad|| in that eigenvalue moves the logarithm
+    // by eps ||Ad|| / z ~ 4e-4, a pole error of up to 4e-4 / dt ~ 0.9 rad/s to
+    // first order; observed 1.5e-3 (fast) and 2.4e-3 rad/s (slow). The
+    // allowance, 0.05 rad/s, is 20 times the observed error.
+    const auto p = paper_plant();
+    const auto back = d2c(c2d(p, 5e-4));
+    const Eigen::EigenSolver<matrix<double, 2, 2>> truth(p.A, false), got(back.A, false);
+    std::array<double, 2> t{truth.eigenvalues()(0).real(), truth.eigenvalues()(1).real()};
+    std::array<double, 2> g{got.eigenvalues()(0).real(), got.eigenvalues()(1).real()};
+    std::sort(t.begin(), t.end());
+    std::sort(g.begin(), g.end());
+    CHECK(g[0] == Approx(t[0]).margin(0.05));  // -56674 rad/s
+    CHECK(g[1] == Approx(t[1]).margin(0.05));  // -344 rad/s
 }
 
 TEST_CASE("observable coordinates put the paper's plant back in its Table 1 form", "[ident][d2c]") {

@@ -9,6 +9,8 @@
 #include <sloop/ident/n4sid.hpp>
 #include <sloop/ident/order.hpp>
 
+#include <cmath>
+
 using namespace sloop;
 using namespace ident_test;
 
@@ -102,6 +104,38 @@ TEST_CASE("noisy MIMO data (2 inputs, 2 outputs, feedthrough) are recovered", "[
         CHECK((simulate_output(id.model, id.x0, Eigen::MatrixXd::Zero(30, 2)) -
                simulate_output(truth, x0, Eigen::MatrixXd::Zero(30, 2))).cwiseAbs().maxCoeff() < 0.05);
     }
+}
+
+TEST_CASE("an unstable system is identified and flagged, not thrown", "[ident][unstable]") {
+    // siso4 with the pole 0.7 moved to 1.05: noise-free data over 400
+    // samples grow like 1.05^400 = 3e8. The subspace step recovers A exactly;
+    // the result says it is unstable, and B, D, x0 are fitted on the prefix
+    // over which 1.05^k <= 1e6 (283 samples), which for exact data still
+    // gives the exact B and x0.
+    auto truth = siso4();
+    truth.A(2, 2) = 1.05;
+    const Eigen::VectorXd u = white(400, 1, 51);
+    vector<double, 4> x0;
+    x0 << 1.0, -2.0, 0.5, 3.0;
+    const Eigen::VectorXd y = simulate_output(truth, x0, u);
+    for (int method : {0, 1}) {
+        const auto id = method == 0 ? moesp<4>(u, y) : n4sid<4>(u, y);
+        CAPTURE(method, id.spectral_radius, id.fitted_samples);
+        CHECK_FALSE(id.stable);
+        CHECK(id.spectral_radius == Approx(1.05).epsilon(1e-9));
+        CHECK(max_pole_error<4>(id.model.A, truth.A) < 1e-8);
+        CHECK(id.fitted_samples == static_cast<Eigen::Index>(std::log(1e6) / std::log(1.05)));
+        // exact data: round-off level Markov parameters
+        CHECK(markov_error(id.model, truth, 20) < 1e-8);
+        // the free response from the estimated x0 matches the truth's
+        CHECK((simulate_output(id.model, id.x0, Eigen::VectorXd::Zero(30)) -
+               simulate_output(truth, x0, Eigen::VectorXd::Zero(30))).cwiseAbs().maxCoeff() < 1e-6);
+    }
+    // the stable siso4 reports itself stable, fitted on the whole record
+    const auto stable = moesp<4>(u, Eigen::VectorXd(simulate_output(siso4(), x0, u)));
+    CHECK(stable.stable);
+    CHECK(stable.spectral_radius == Approx(std::sqrt(0.9 * 0.9 + 0.3 * 0.3)).epsilon(1e-9));
+    CHECK(stable.fitted_samples == 400);
 }
 
 TEST_CASE("the order helper on the singular values alone finds the true order", "[ident][order]") {

@@ -10,8 +10,12 @@
 #include <sloop/ident/n4sid.hpp>
 #include <sloop/ident/order.hpp>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 using namespace sloop;
 
@@ -72,4 +76,54 @@ TEST_CASE("DaISy CD player arm, two inputs and two outputs, order 8", "[ident][r
                                        << " % (Octave n4sid 30.92 60.85)");
     CHECK(fit(0) > 30.924 - 0.5);
     CHECK(fit(1) > 60.848 - 0.5);
+}
+
+TEST_CASE("P-885 piezo record: an unstable MOESP model is returned flagged, n4sid keeps a stable one",
+          "[ident][real][unstable]") {
+    // Issue 14: on the tutorial's record (voltage -> sensor, 200 Hz, the
+    // operating point removed, the second half as in examples/tutorial.cpp),
+    // MOESP with 3 block rows gives an A with spectral radius 1.43. The
+    // former code threw "the simulated responses overflow" from the B, D, x0
+    // least squares; now the model comes back with stable == false, and
+    // n4sid's automatic weighting keeps the stable plain projection.
+    if (!have("piezo/p885_feedforward_test.csv")) return;
+    const double dt = 0.005;
+    id_data all = read_id_data(at("piezo/p885_feedforward_test.csv"), {"voltage_V"}, {"sensor"}, dt);
+    all.u.array() -= all.u.mean();
+    all.y.array() -= all.y.mean();
+    const Eigen::Index half = all.samples() / 2;
+    const Eigen::Index rest = all.samples() - half;
+    const id_data val = make_id_data(all.u.bottomRows(rest), all.y.bottomRows(rest), dt);
+    const subspace_options opt{.block_rows = 3};
+
+    const auto mo = moesp<2>(val, opt);
+    const Eigen::EigenSolver<matrix<double, 2, 2>> es(mo.model.A, false);
+    const double rho = es.eigenvalues().cwiseAbs().maxCoeff();
+    WARN("P-885, 3 block rows: moesp spectral radius " << mo.spectral_radius << " (eigensolver " << rho
+                                                       << "), B, D, x0 fitted on " << mo.fitted_samples << " samples");
+    CHECK_FALSE(mo.stable);
+    CHECK(mo.spectral_radius == Approx(rho).epsilon(1e-12));  // independent: Eigen's eigensolver
+    CHECK(rho > 1.2);
+    // fitted on the prefix over which rho^k <= 1e6: ln(1e6) / ln(1.43) = 38 samples
+    CHECK(mo.fitted_samples == static_cast<Eigen::Index>(std::log(1e6) / std::log(rho)));
+    CHECK(mo.fitted_samples < val.samples());
+    CHECK(all_finite(mo.model.B));
+    CHECK(all_finite(mo.x0));
+    // its simulation diverges over the record: the fit says so, without NaN
+    const double fit_mo = fit_percent(mo, val.u, val.y);
+    CHECK(fit_mo == -std::numeric_limits<double>::infinity());
+    // n4sid with MOESP's weight is the same unstable model ...
+    const auto n4_moesp = n4sid<2>(val, {.block_rows = 3, .weighting = subspace_weighting::moesp});
+    CHECK_FALSE(n4_moesp.stable);
+    CHECK((n4_moesp.model.A - mo.model.A).cwiseAbs().maxCoeff() == 0.0);
+    // ... and the automatic choice passes over it (and CVA's, also unstable)
+    // for the stable plain projection: fit 96.07 % measured.
+    const auto n4 = n4sid<2>(val, opt);
+    const double fit = fit_percent(n4, val.u, val.y);
+    WARN("P-885, 3 block rows: n4sid (" << to_string(n4.weighting) << ") fit " << fit << " %, spectral radius "
+                                        << n4.spectral_radius);
+    CHECK(n4.stable);
+    CHECK(n4.weighting == subspace_weighting::none);
+    CHECK(n4.fitted_samples == val.samples());
+    CHECK(fit > 95.0);
 }

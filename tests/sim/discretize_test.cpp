@@ -47,6 +47,26 @@ TEST_CASE("zoh of the paper's plant against a 256-bit reference", "[zoh][stiff]"
     }
 }
 
+TEST_CASE("zoh of the paper's plant at long sample times, where Ad has decayed", "[zoh][stiff][decayed]") {
+    // Issue 14: at dt = 0.1 s the slow pole has decayed to e^-34 and the fast
+    // one to nothing; at dt = 1.05 s every entry of Ad is below 1e-156. The
+    // former squaring of exp - I held these entries only to ulps of 1:
+    // errors 4e-9 and 100 %. One-ulp changes of the input move them by at
+    // most 3e-14 and 2e-13 (measured at 256 bits); allowance 1e-12.
+    sloop_test::use_mp_precision();
+    const auto p = piezo();
+    for (double dt : {0.1, 1.05}) {
+        const auto d = zoh(p, dt);
+        sloop_test::mp_matrix m = sloop_test::mp_matrix::Zero(3, 3);
+        m.topLeftCorner(2, 2) = sloop_test::to_mp(matrix<double, 2, 2>(p.A * dt));
+        m.topRightCorner(2, 1) = sloop_test::to_mp(vector<double, 2>(p.B * dt));
+        const auto ref = sloop_test::mp_expm(m);
+        INFO("dt = " << dt << ", Ad =\n" << d.A);
+        CHECK(sloop_test::max_rel_error(d.A, ref.topLeftCorner(2, 2)) < 1e-12);
+        CHECK(sloop_test::max_rel_error(d.B, ref.topRightCorner(2, 1)) < 1e-12);
+    }
+}
+
 TEST_CASE("zoh keeps the DC gain of a stable plant", "[zoh]") {
     const auto p = piezo();
     const auto d = zoh(p, 1e-6);

@@ -102,7 +102,96 @@ TEST_CASE("expm stays accurate on much stiffer, badly scaled matrices", "[expm][
         // near rounding: plain squaring loses 2^s ulps (1e-8 at t = 1e-2).
         CHECK(ea < 5e-14);
         CHECK(eb < 1e-14);
+        // Every entry, the small ones too (1e-9 of the largest here), to a few
+        // hundred ulps of itself: these entries are as well conditioned as the
+        // large ones (a one-ulp change of the input moves them by < 6e-16).
+        // The former squaring of exp(a) - I held them only to ulps of the
+        // largest entry (errors 7e-11 and 4e-9 relative).
+        const double fa = max_rel_error(expm(ma), mp_expm(to_mp(ma)));
+        const double fb = max_rel_error(expm(mb), mp_expm(to_mp(mb)));
+        INFO("every entry: " << fa << ", " << fb);
+        CHECK(fa < 5e-14);
+        CHECK(fb < 5e-14);
     }
+}
+
+// The cases of issue 14: every mode decayed, so that every entry of exp(a) is
+// tiny. exp(a) - I is then -I plus rounding, and squaring it (the former code)
+// gave 0 or wrong leading digits for the off-diagonal entries.
+TEST_CASE("expm keeps relative accuracy when every mode has decayed", "[expm][decayed]") {
+    SECTION("upper triangular, eigenvalues -100 and -120: closed form") {
+        matrix<double, 2, 2> a;
+        a << -100, 1, 0, -120;
+        const auto e = expm(a);
+        // (e^-100 - e^-120) / 20 = -e^-100 expm1(-20) / 20, each factor to an ulp
+        const double e01 = -std::exp(-100.0) * std::expm1(-20.0) / 20.0;
+        REQUIRE(e01 == Approx(1.860037984176594e-45).epsilon(1e-14));
+        // The relative condition of e^x is |x| (120 ulps here); an error of
+        // eight times that is the allowance. The former code gave e01 = 0.
+        const double tol = 8 * 120 * eps;
+        CHECK(std::abs(e(0, 1) - e01) <= tol * e01);
+        CHECK(std::abs(e(0, 0) - std::exp(-100.0)) <= tol * std::exp(-100.0));
+        CHECK(std::abs(e(1, 1) - std::exp(-120.0)) <= tol * std::exp(-120.0));
+        CHECK(e(1, 0) == 0.0);
+    }
+    SECTION("eigenvalues -110 +- 10j, normal and non-normal: closed form") {
+        matrix<double, 2, 2> r;
+        r << -110, 10, -10, -110;  // exp = e^-110 [cos 10, sin 10; -sin 10, cos 10]
+        const double c = std::exp(-110.0) * std::cos(10.0), s = std::exp(-110.0) * std::sin(10.0);
+        matrix<double, 2, 2> expected;
+        expected << c, s, -s, c;
+        // V r V^-1 with V = [1 1; 0 1] is exact in doubles: [-120 20; -10 -100]
+        matrix<double, 2, 2> n;
+        n << -120, 20, -10, -100;
+        matrix<double, 2, 2> expected_n;
+        expected_n << c - s, 2 * s, -s, c + s;
+        // Conditions: 110 ulps from the decay, |10 tan 10| = 6.5 and
+        // |10 / tan 10| = 15 ulps from the angle, 2.9 from c - s; allowance
+        // eight times 130 ulps. The former code: 68 % and 100 % errors.
+        const double tol = 8 * 130 * eps;
+        const auto e = expm(r), en = expm(n);
+        for (int i = 0; i < 2; ++i)
+            for (int j = 0; j < 2; ++j) {
+                CAPTURE(i, j, e(i, j), expected(i, j), en(i, j), expected_n(i, j));
+                CHECK(std::abs(e(i, j) - expected(i, j)) <= tol * std::abs(expected(i, j)));
+                CHECK(std::abs(en(i, j) - expected_n(i, j)) <= tol * std::abs(expected_n(i, j)));
+            }
+    }
+}
+
+namespace {
+// A 7x7 with real eigenvalues -71 .. -1.8e6 (log-spaced) and couplings of
+// the size of the neighbouring eigenvalues, upper triangular.
+matrix<double, 7, 7> spread_triangular() {
+    matrix<double, 7, 7> t = matrix<double, 7, 7>::Zero();
+    for (int i = 0; i < 7; ++i) t(i, i) = -71.0 * std::pow(1.8e6 / 71.0, i / 6.0);
+    for (int i = 0; i < 7; ++i)
+        for (int j = i + 1; j < 7; ++j) t(i, j) = std::sin(7.0 * i + j) * std::sqrt(t(i, i) * t(j, j));
+    return t;
+}
+}  // namespace
+
+TEST_CASE("expm of a 7x7 with eigenvalues from -71 to -1.8e6 against a 256-bit reference", "[expm][decayed][stiff]") {
+    sloop_test::use_mp_precision();
+    const matrix<double, 7, 7> t = spread_triangular();
+    // Triangular, the modes stay decoupled: one-ulp changes of the nonzero
+    // entries move the entries of exp by 1e-16 to 2.3e-10 relative (sampled
+    // at 256 bits), the slow ones least; entries below 1e-250 of the largest
+    // (the fast modes, e^-1.8e6) are held absolutely. Observed 8.4e-14, the
+    // former code 100 %.
+    const double et = max_rel_error(expm(t), mp_expm(to_mp(t)), 1e-250);
+    // Full: the same modes mixed by a similarity (condition 12). Now a
+    // one-ulp change of the input moves the entries by up to 1.9e-10, so no
+    // method can promise much more; observed 1.6e-10 (SciPy on the issue's
+    // 7x7: 6.9e-10), the former code 124 %.
+    matrix<double, 7, 7> v;
+    for (int i = 0; i < 7; ++i)
+        for (int j = 0; j < 7; ++j) v(i, j) = (i == j ? 2.0 : 0.0) + std::cos(1.0 + i + 3.0 * j);
+    const matrix<double, 7, 7> full = v * t * v.inverse();
+    const double ef = max_rel_error(expm(full), mp_expm(to_mp(full)));
+    INFO("triangular " << et << ", full " << ef);
+    CHECK(et < 1e-12);
+    CHECK(ef < 1e-9);
 }
 
 TEST_CASE("expm in float follows the double result", "[expm]") {

@@ -13,6 +13,8 @@
 
 #include <array>
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -72,19 +74,43 @@ matrix<double, N, N> logm_real(matrix<double, N, N> a) {
 // The continuous model whose exact ZOH discretization over m.dt is m.
 // Throws std::domain_error when A has an eigenvalue on the closed negative
 // real axis: no real logarithm exists (a real pole at z <= 0 has no
-// continuous-time ZOH counterpart).
+// continuous-time ZOH counterpart). Also when an eigenvalue of A is zero to
+// within rounding (|z| <= 64 Nx eps ||A||, A balanced): that mode decayed
+// below the rounding of A over one sample, and every pole with real part
+// below ln(64 Nx eps ||A||) / dt discretizes to the same A, so its
+// continuous pole cannot be recovered (a shorter sample time keeps it).
+// Such an eigenvalue comes out of the eigensolver as a tiny number of
+// either sign (-1.9e-16 for a mode that decayed to e^-300); the logarithm
+// of a positive one would be a wrong pole, silently. Above that level the
+// pole is recovered with an error of about eps ||A|| / (|z| dt).
 template <int Nx, int Nu, int Ny>
 [[nodiscard]] state_space<double, Nx, Nu, Ny> d2c(const discrete_state_space<double, Nx, Nu, Ny>& m) {
     detail::check_sample_time(m.dt, "d2c");
     if (!all_finite(m.A) || !all_finite(m.B) || !all_finite(m.C) || !all_finite(m.D))
         throw std::invalid_argument("d2c: the model has a non-finite entry");
-    const Eigen::EigenSolver<matrix<double, Nx, Nx>> es(m.A, false);
+    // Balanced (exactly, by powers of two), the eigenvalues keep the rounding
+    // level of the matrix's own scale rather than of its largest entry.
+    matrix<double, Nx, Nx> balanced = m.A;
+    detail::balance_in_place<double, Nx>(balanced);
+    const double scale = detail::norm1<double, Nx>(balanced);
+    const double rounding = 64.0 * Nx * std::numeric_limits<double>::epsilon() * scale;
+    const Eigen::EigenSolver<matrix<double, Nx, Nx>> es(balanced, false);
     for (int k = 0; k < Nx; ++k) {
         const std::complex<double> z = es.eigenvalues()(k);
-        if (z.imag() == 0.0 && z.real() <= 0.0) {
+        if (std::abs(z) <= rounding) {
+            std::ostringstream msg;
+            msg << "d2c: A has the eigenvalue " << z.real();
+            if (z.imag() != 0.0) msg << (z.imag() > 0 ? " + " : " - ") << std::abs(z.imag()) << "i";
+            msg << ", zero to within rounding (|z| <= " << rounding << " = 64 n eps ||A||): the model has a mode"
+                << " that decayed below rounding over one sample (or a pure delay), so its continuous pole"
+                << " (real part below about ln(" << rounding << ") / dt = " << std::log(rounding) / m.dt
+                << " rad/s at dt = " << m.dt << " s) cannot be recovered; use a shorter sample time (or a lower order)";
+            throw std::domain_error(msg.str());
+        }
+        if (z.imag() == 0.0 && z.real() < 0.0) {
             std::ostringstream msg;
             msg << "d2c: A has the real eigenvalue " << z.real()
-                << " <= 0, which has no real logarithm: no continuous model discretizes to this one by ZOH";
+                << " < 0, which has no real logarithm: no continuous model discretizes to this one by ZOH";
             throw std::domain_error(msg.str());
         }
     }
@@ -93,6 +119,8 @@ template <int Nx, int Nu, int Ny>
     aug.template topLeftCorner<Nx, Nx>() = m.A;
     aug.template topRightCorner<Nx, Nu>() = m.B;
     const matrix<double, Na, Na> l = detail::logm_real<Na>(aug) / m.dt;
+    if (!all_finite(l))
+        throw std::domain_error("d2c: the matrix logarithm of [A B; 0 I] is not finite (A is too close to singular)");
     state_space<double, Nx, Nu, Ny> c;
     c.A = l.template topLeftCorner<Nx, Nx>();
     c.B = l.template topRightCorner<Nx, Nu>();

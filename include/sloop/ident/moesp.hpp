@@ -2,7 +2,8 @@
 // PO-MOESP (Verhaegen, Automatica 30(1), 1994): the extended observability
 // matrix from the SVD of the future outputs projected onto the orthogonal
 // complement of the future inputs, instrumented by the past data.
-// The order is a template parameter: the result is a fixed-size model.
+// The order is a template parameter: the result is a fixed-size model. An
+// unstable model is returned with result.stable == false, not thrown.
 
 #include <sloop/ident/subspace.hpp>
 

@@ -3,8 +3,10 @@
 // observability matrix from the SVD of the oblique projection of the future
 // outputs along the future inputs onto the past data, weighted as
 // options.weighting says (by default the best-fitting of the plain 1994
-// projection, MOESP's and CVA's weights; result.weighting says which). The
-// order is a template parameter: the result is a fixed-size model.
+// projection, MOESP's and CVA's weights, a stable one before any unstable
+// one; result.weighting says which). An unstable model is returned with
+// result.stable == false, not thrown. The order is a template parameter: the
+// result is a fixed-size model.
 
 #include <sloop/ident/subspace.hpp>
 

@@ -14,6 +14,7 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <limits>
 #include <optional>
@@ -70,6 +71,16 @@ struct subspace_result {
     Eigen::VectorXd singular_values;                     // of the weighted projection, i*Ny of them
     int block_rows = 0;
     subspace_weighting weighting = subspace_weighting::moesp;  // the one used (never automatic)
+    // An unstable model is returned, not thrown, so that it can be seen:
+    // stable is false when A has an eigenvalue on or outside the unit circle.
+    // Its simulated output grows without bound over a long record (the fit
+    // of fit_percent is then -inf or far below 0), so its B, D and x0 are
+    // fitted on the first fitted_samples samples only, over which A^k grows
+    // by at most about 1e6; a stable model is fitted on the whole record.
+    // fitted_samples is 0 (and B, D, x0 are 0) if even that prefix overflowed.
+    bool stable = true;
+    double spectral_radius = 0.0;  // largest |eigenvalue| of A
+    Eigen::Index fitted_samples = 0;
 };
 
 namespace detail {
@@ -177,8 +188,55 @@ struct scaled_candidate {
     matrix<double, Ny, Nx> c;
     bd_x0_estimate<Nx, Nu, Ny> e;
     Eigen::VectorXd singular_values;
-    double error = 0.0;
+    double error = 0.0;  // mean squared simulation error over the whole record
+    double spectral_radius = 0.0;
+    Eigen::Index fitted_samples = 0;
+    [[nodiscard]] bool stable() const { return spectral_radius < 1.0; }
 };
+
+// The candidate to keep: a stable model beats an unstable one whatever
+// their errors; then the smaller simulation error; then (both diverge) the
+// smaller spectral radius.
+template <int Nx, int Nu, int Ny>
+bool better(const scaled_candidate<Nx, Nu, Ny>& a, const scaled_candidate<Nx, Nu, Ny>& b) {
+    if (a.stable() != b.stable()) return a.stable();
+    if (a.error != b.error) return a.error < b.error;
+    return a.spectral_radius < b.spectral_radius;
+}
+
+// The spectral radius as lim ||A^m||^(1/m) (Gelfand), m = 2^64 by repeated
+// squaring of A / ||A|| with the logarithms of the norms summed, so nothing
+// overflows. ||A^m|| >= rho^m, and ||A^m|| / rho^m grows at most like a
+// power of m, so at m = 2^64 the estimate is rho to rounding. Products only:
+// an eigensolver per order (EigenSolver<4x4>, <8x8>) took the compile time of
+// tests/ident/real_data_test.cpp from 48 to 103 s.
+template <int N>
+double spectral_radius(const matrix<double, N, N>& a) {
+    matrix<double, N, N> p = a;
+    double log_rho = 0.0, weight = 1.0;  // log_rho = sum_k ln ||p_k^2|| / 2^k
+    for (int k = 0; k <= 64; ++k) {
+        const double norm = p.cwiseAbs().colwise().sum().maxCoeff();
+        if (!(norm > 0.0)) return 0.0;  // a power of A vanished: nilpotent
+        log_rho += std::log(norm) * weight;
+        p /= norm;
+        p = (p * p).eval();
+        weight *= 0.5;
+    }
+    return std::exp(log_rho);
+}
+
+// Samples over which B, D, x0 of a model with spectral radius rho are fitted:
+// the whole record when it is stable; when not, the prefix over which rho^k
+// stays below 1e6 (past it the simulated output, and with it the least
+// squares, is ruled by the growth alone), but no fewer than four samples
+// per parameter and two Hankel depths.
+inline Eigen::Index fit_length(double rho, Eigen::Index n, Eigen::Index parameters, int block_rows) {
+    if (!(rho > 1.0)) return n;
+    const double growth = std::log(1e6) / std::log(rho);
+    const Eigen::Index floor = std::min<Eigen::Index>(n, 4 * parameters + 2 * block_rows);
+    if (!(growth < static_cast<double>(n))) return n;
+    return std::max(floor, static_cast<Eigen::Index>(growth));
+}
 
 template <int Nx, int Nu, int Ny>
 scaled_candidate<Nx, Nu, Ny> identify_weighted(const Eigen::MatrixXd& lower, const Eigen::MatrixXd& us,
@@ -197,7 +255,21 @@ scaled_candidate<Nx, Nu, Ny> identify_weighted(const Eigen::MatrixXd& lower, con
     scaled_candidate<Nx, Nu, Ny> r;
     r.a = shift.solve(gamma.bottomRows(rows));
     r.c = gamma.topRows(Ny);
-    r.e = estimate_bd_x0<Nx, Nu, Ny>(r.a, r.c, us, ys, opt.feedthrough, opt.estimate_x0);
+    if (!all_finite(r.a) || !all_finite(r.c))
+        throw std::domain_error(std::string(who) + ": the shift equations gave a non-finite A or C");
+    r.spectral_radius = spectral_radius<Nx>(r.a);
+    const Eigen::Index parameters = (opt.estimate_x0 ? Nx : 0) + Nx * Nu + (opt.feedthrough ? Ny * Nu : 0);
+    r.fitted_samples = fit_length(r.spectral_radius, us.rows(), parameters, i);
+    try {
+        r.e = estimate_bd_x0<Nx, Nu, Ny>(r.a, r.c, us.topRows(r.fitted_samples), ys.topRows(r.fitted_samples),
+                                         opt.feedthrough, opt.estimate_x0);
+    } catch (const std::domain_error&) {
+        // Only an unstable A can overflow the simulated responses: keep it,
+        // flagged, with B = D = 0 and x0 = 0 rather than hide it.
+        if (r.stable()) throw;
+        r.e = {};
+        r.fitted_samples = 0;
+    }
     r.singular_values = s;
     discrete_state_space<double, Nx, Nu, Ny> scaled;
     scaled.A = r.a;
@@ -237,13 +309,14 @@ subspace_result<Nx, Nu, Ny> subspace_identify(const Eigen::MatrixBase<DU>& u, co
     if (weighting != subspace_weighting::automatic) {
         best = identify_weighted<Nx, Nu, Ny>(lower, us, ys, i, weighting, opt, who);
     } else {
-        // A weighting that fails (too few states supported, a model that
-        // overflows over the record) drops out; if all fail, the first error is reported.
+        // A weighting that fails (too few states supported) drops out, and
+        // an unstable model loses to any stable one; if all fail, the first
+        // error is reported.
         std::exception_ptr first_error;
         for (auto w : {subspace_weighting::moesp, subspace_weighting::cva, subspace_weighting::none}) {
             try {
                 auto c = identify_weighted<Nx, Nu, Ny>(lower, us, ys, i, w, opt, who);
-                if (!best || c.error < best->error) {
+                if (!best || better(c, *best)) {
                     best = std::move(c);
                     used = w;
                 }
@@ -268,6 +341,9 @@ subspace_result<Nx, Nu, Ny> subspace_identify(const Eigen::MatrixBase<DU>& u, co
     r.singular_values = s;
     r.block_rows = i;
     r.weighting = used;
+    r.stable = best->stable();
+    r.spectral_radius = best->spectral_radius;
+    r.fitted_samples = best->fitted_samples;
     return r;
 }
 

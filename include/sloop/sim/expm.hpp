@@ -3,14 +3,20 @@
 // then scaling and squaring with the Pade approximant of the lowest degree
 // that meets double precision (Higham, SIAM J. Matrix Anal. Appl. 26(4),
 // 2005, Table 2.3 and Algorithm 2.3). The balancing keeps badly scaled
-// plants such as the paper's (entries from 1 to 2e7) accurate.
+// plants such as the paper's (entries from 1 to 2e7) accurate; a shift takes
+// out a common decay, and the squaring keeps each entry in the form that
+// holds its relative accuracy, so that slow modes that round to 1 after
+// scaling and modes that decayed to e^-100 and below are both accurate to
+// the digits the problem allows (tests/sim/expm_mpfr_test.cpp).
 
 #include <sloop/core/types.hpp>
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace sloop {
@@ -112,6 +118,75 @@ pade_result<S, N> pade13(const matrix<S, N, N>& a) {
     return pade_solve<S, N>(u, v);
 }
 
+// exp(A) = exp(mu) exp(A - mu I). When every mode decays, shifting by the
+// largest diagonal entry takes the common decay out as one scalar: the
+// slowest modes then sit near 0, where the Pade approximant does not cancel
+// and the squaring keeps them to their own precision. mu <= 0 keeps every
+// entry of exp(A - mu I) at least as large as that of exp(A) (nothing
+// underflows that the result needs), and mu >= lognorm - 700 bounds
+// ||exp(A - mu I)|| by exp(700) (nothing overflows), lognorm = max over rows
+// of a_ii + sum |a_ij| being the logarithmic infinity-norm.
+template <int N>
+double decay_shift(const matrix<double, N, N>& a) {
+    double top = a(0, 0), lognorm = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < N; ++i) {
+        double row = a(i, i);
+        for (int j = 0; j < N; ++j)
+            if (j != i) row += std::abs(a(i, j));
+        top = std::max(top, a(i, i));
+        lognorm = std::max(lognorm, row);
+    }
+    return std::min(0.0, std::max(top, lognorm - 700.0));
+}
+
+// s squarings of the Pade result, each entry held in the form that keeps
+// its relative accuracy. Both forms, X and F = X - I, pass an error on
+// alike (dX -> X dX + dX X); they differ only in the rounding each square
+// adds. Off-diagonal entries are equal in both, and the plain sum
+// (X X)_ij = sum_l x_il x_lj adds at most the rounding of its own terms,
+// while the F form, 2 f_ij + sum_l f_il f_lj, cancels to nothing once the
+// modes decay (f_ii -> -1): the former code's I + F squaring returned 0 for
+// an entry of 1.9e-45. So off-diagonal entries square plainly. A diagonal
+// entry near 1 is kept as f_ii, whose square 2 f + f^2 + sum_{l != i} x_il x_li
+// rounds relative to f (a slow mode that rounds to 1 after scaling keeps its
+// digits); the plain form x_ii^2 + ... rounds relative to x_ii^2 = 1 + 2 f + f^2,
+// smaller than 2 |f| + f^2 once f < -1/4, where it takes over.
+template <int N>
+matrix<double, N, N> square_keeping_digits(const pade_result<double, N>& p, int s) {
+    using M = matrix<double, N, N>;
+    M x;                  // the matrix itself, diagonal included
+    vector<double, N> f;  // its diagonal minus 1
+    // From the Pade solve, a column of the ratio is accurate relative to
+    // itself where the column has decayed, the difference from I where it
+    // stays near e_j: take each column from the form in which it is smaller.
+    for (int j = 0; j < N; ++j) {
+        const bool slow = p.minus_identity.col(j).cwiseAbs().sum() < p.ratio.col(j).cwiseAbs().sum();
+        x.col(j) = slow ? p.minus_identity.col(j) : p.ratio.col(j);
+        if (slow) {
+            f(j) = p.minus_identity(j, j);
+            x(j, j) = 1.0 + f(j);
+        } else {
+            f(j) = p.ratio(j, j) - 1.0;
+        }
+    }
+    for (int k = 0; k < s; ++k) {
+        M q = x * x;
+        for (int i = 0; i < N; ++i) {
+            if (f(i) >= -0.25) {
+                double c = 0.0;
+                for (int l = 0; l < N; ++l)
+                    if (l != i) c += x(i, l) * x(l, i);
+                f(i) = f(i) * (2.0 + f(i)) + c;
+                q(i, i) = 1.0 + f(i);
+            } else {
+                f(i) = q(i, i) - 1.0;
+            }
+        }
+        x = q;
+    }
+    return x;
+}
+
 }  // namespace detail
 
 // exp(a) for a fixed-size square matrix of double (or float, computed in
@@ -129,6 +204,8 @@ template <class Derived>
         M a = a_in;
         if (!all_finite(a)) throw std::domain_error("expm: the matrix has a non-finite entry");
         const vector<double, N> d = detail::balance_in_place<double, N>(a);
+        const double mu = detail::decay_shift<N>(a);
+        a.diagonal().array() -= mu;
         const double nrm = detail::norm1<double, N>(a);
         detail::pade_result<double, N> p;
         int s = 0;
@@ -147,22 +224,17 @@ template <class Derived>
             s = std::max(0, static_cast<int>(std::ceil(std::log2(nrm / 5.371920351148152))));
             p = detail::pade13<double, N>(M(a * std::ldexp(1.0, -s)));
         }
-        // Square both forms: (I + f)^2 = I + (2 f + f^2) keeps the relative
-        // accuracy of slow modes that round to 1 after scaling (plain
-        // squaring loses 2^s ulps there); plain squaring keeps diagonal
-        // entries that decayed towards 0, where 1 + f would cancel.
-        M f = p.minus_identity;
-        M plain = p.ratio;
-        for (int i = 0; i < s; ++i) {
-            f = (2.0 * f + f * f).eval();
-            plain = (plain * plain).eval();
-        }
-        M e = f + M::Identity();
-        for (int i = 0; i < N; ++i)
-            if (std::abs(plain(i, i)) < 0.5) e(i, i) = plain(i, i);
+        M e = detail::square_keeping_digits<N>(p, s);
         // undo the balancing: a = D^-1 A D, so exp(A) = D exp(a) D^-1
         for (int i = 0; i < N; ++i)
             for (int j = 0; j < N; ++j) e(i, j) *= d(i) / d(j);
+        if (mu < 0.0) {
+            // two halves: exp(mu) alone underflows below mu = -745 while the
+            // product may still be representable
+            const double half = std::exp(0.5 * mu);
+            e *= half;
+            e *= half;
+        }
         return e;
     }
 }
