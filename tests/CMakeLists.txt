@@ -15,10 +15,18 @@ function(sloop_test_target name)
                                              SLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
+# scripts/test --sanitize (CI) turns this off in build/release and builds the
+# Catch2 executables only in build/sanitize, so that each test is compiled
+# once and runs under ASan and UBSan; the compiler-only tests, the examples
+# and the main job stay in the release build.
+option(SLOOP_BUILD_UNIT_TESTS "build the Catch2 test executables of tests/<layer>/" ON)
 file(GLOB SLOOP_TEST_LAYERS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+if(NOT SLOOP_BUILD_UNIT_TESTS)
+  set(SLOOP_TEST_LAYERS "")
+endif()
 foreach(dir IN LISTS SLOOP_TEST_LAYERS)
   get_filename_component(layer ${dir} NAME)
-  if(NOT IS_DIRECTORY ${dir} OR layer MATCHES "^(static|compile_fail|consumer|support)$")
+  if(NOT IS_DIRECTORY ${dir} OR layer MATCHES "^(static|compile_fail|consumer|support|fuzz|layers|main_job)$")
     continue()
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
@@ -35,6 +43,9 @@ foreach(dir IN LISTS SLOOP_TEST_LAYERS)
   catch_discover_tests(sloop_${layer}_tests TEST_PREFIX "${layer}: "
                        PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endforeach()
+
+# The fuzz harnesses replay their seed corpus as tests (tests/fuzz/run-fuzz fuzzes).
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
 
 # static_assert-only tests: compiling them is the test; the program does nothing.
 file(GLOB SLOOP_STATIC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/static/*_test.cpp)
@@ -100,6 +111,13 @@ if(TARGET sloop_paper_reproduction)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:sloop_paper_reproduction>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/main_job_report
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/main_job/check_report.cmake)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME "main job: an interrupted run leaves the earlier report whole"
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/main_job/interrupt_test.py
+                     $<TARGET_FILE:sloop_paper_reproduction> ${CMAKE_CURRENT_BINARY_DIR}/main_job_interrupt)
+    set_tests_properties("main job: an interrupted run leaves the earlier report whole"
+                         PROPERTIES PASS_REGULAR_EXPRESSION "interrupt: ok")
+  endif()
 endif()
 
 # The tutorial's code blocks are the program's code (scripts/tutorial-snippets).
