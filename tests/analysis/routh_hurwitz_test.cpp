@@ -4,6 +4,8 @@
 // routh_property_test.cpp holds the randomized sweep.
 #include <catch2/catch.hpp>
 
+#include "roots_to_coefficients.hpp"
+
 #include <sloop/analysis/jury.hpp>
 #include <sloop/analysis/routh_hurwitz.hpp>
 
@@ -43,15 +45,7 @@ counts numeric_counts(const std::array<double, M>& c) {
 // Coefficients of prod (s - r_i), highest first.
 template <std::size_t M>
 std::array<double, M> from_roots(const std::vector<std::complex<double>>& roots) {
-    std::vector<std::complex<double>> c{1.0};
-    for (auto r : roots) {
-        std::vector<std::complex<double>> d(c.size() + 1, 0.0);
-        for (std::size_t i = 0; i < c.size(); ++i) {
-            d[i] += c[i];
-            d[i + 1] -= r * c[i];
-        }
-        c = d;
-    }
+    const auto c = sloop_test::coefficients_of_roots(roots);
     std::array<double, M> out{};
     for (std::size_t i = 0; i < M; ++i) out[i] = c[i].real();
     return out;

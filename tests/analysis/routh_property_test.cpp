@@ -9,6 +9,8 @@
 // (rounded: only what rounding cannot change is checked there).
 #include <catch2/catch.hpp>
 
+#include "roots_to_coefficients.hpp"
+
 #include <sloop/analysis/routh_hurwitz.hpp>
 
 #include <cmath>
@@ -250,15 +252,7 @@ TEST_CASE("routh_hurwitz on stiff polynomials in double agrees with its roots", 
                 rhp += right ? 1 : 0;
             }
         }
-        std::vector<std::complex<double>> c{1.0};
-        for (auto r : roots) {
-            std::vector<std::complex<double>> d(c.size() + 1, 0.0);
-            for (std::size_t i = 0; i < c.size(); ++i) {
-                d[i] += c[i];
-                d[i + 1] -= r * c[i];
-            }
-            c = d;
-        }
+        const auto c = sloop_test::coefficients_of_roots(roots);
         coeffs cc{};
         for (std::size_t i = 0; i < c.size(); ++i) cc[i] = c[i].real();
         const int n = static_cast<int>(roots.size());
