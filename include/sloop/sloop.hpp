@@ -37,13 +37,14 @@
 #include <sloop/optim/line_search.hpp>
 #include <sloop/optim/nelder_mead.hpp>
 #include <sloop/optim/bfgs.hpp>
+#include <sloop/optim/levenberg_marquardt.hpp>
+#include <sloop/optim/nnls.hpp>
 #include <sloop/tune/gain_scaling.hpp>
 #include <sloop/tune/sampled_stability.hpp>
 #include <sloop/tune/tune.hpp>
 #include <sloop/hysteresis/operator.hpp>
 #include <sloop/hysteresis/prandtl_ishlinskii.hpp>
 #include <sloop/hysteresis/maxwell_slip.hpp>
-#include <sloop/hysteresis/nnls.hpp>
 #include <sloop/hysteresis/fit_operators.hpp>
 #include <sloop/hysteresis/bouc_wen.hpp>
 #include <sloop/hysteresis/hammerstein_plant.hpp>

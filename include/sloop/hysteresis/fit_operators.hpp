@@ -5,7 +5,7 @@
 // non-negative weight), the output offset free. Offline: it allocates.
 
 #include <sloop/hysteresis/maxwell_slip.hpp>
-#include <sloop/hysteresis/nnls.hpp>
+#include <sloop/optim/nnls.hpp>
 #include <sloop/hysteresis/prandtl_ishlinskii.hpp>
 
 #include <algorithm>
