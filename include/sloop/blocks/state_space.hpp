@@ -68,8 +68,7 @@ struct discrete_state_space {
         detail::require_finite_entries("discrete_state_space", "B", B, "a finite entry (the input matrix)");
         detail::require_finite_entries("discrete_state_space", "C", C, "a finite entry (the output matrix)");
         detail::require_finite_entries("discrete_state_space", "D", D, "a finite entry (the feedthrough matrix)");
-        if (!(value_of(dt) > 0.0) || !is_finite(dt))
-            throw detail::parameter_error("discrete_state_space", "dt", value_of(dt), "a finite value > 0 (the sample time)");
+        detail::require_sample_time("discrete_state_space", "dt", dt);
     }
     [[nodiscard]] vector<S, Ny> output(const state_type& x, const vector<S, Nu>& u) const {
         return C * x + D * u;

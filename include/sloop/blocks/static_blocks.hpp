@@ -43,6 +43,13 @@ void require_finite(std::string_view block, std::string_view name, const S& v, s
     if (!is_finite(v)) throw parameter_error(block, name, value_of(v), expected);
 }
 
+// A sample time: finite and > 0 (s). The one check of every function and
+// block that takes a dt (horizon, discretization, sampled models, data).
+template <class S>
+void require_sample_time(std::string_view who, std::string_view name, const S& dt) {
+    if (!(value_of(dt) > 0.0) || !is_finite(dt)) throw parameter_error(who, name, value_of(dt), "a finite sample time > 0 (s)");
+}
+
 // A finite value >= 0 (a time constant, a threshold).
 template <class S>
 void require_finite_non_negative(std::string_view block, std::string_view name, const S& v,

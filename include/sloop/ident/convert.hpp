@@ -85,7 +85,7 @@ matrix<double, N, N> logm_real(matrix<double, N, N> a) {
 // pole is recovered with an error of about eps ||A|| / (|z| dt).
 template <int Nx, int Nu, int Ny>
 [[nodiscard]] state_space<double, Nx, Nu, Ny> d2c(const discrete_state_space<double, Nx, Nu, Ny>& m) {
-    detail::check_sample_time(m.dt, "d2c");
+    detail::require_sample_time("d2c", "dt", m.dt);
     if (!all_finite(m.A) || !all_finite(m.B) || !all_finite(m.C) || !all_finite(m.D))
         throw std::invalid_argument("d2c: the model has a non-finite entry");
     // Balanced (exactly, by powers of two), the eigenvalues keep the rounding

@@ -3,6 +3,7 @@
 // column per channel (the layout of the CSV files and of MATLAB's iddata),
 // with the checks every identification routine relies on.
 
+#include <sloop/blocks/static_blocks.hpp>
 #include <sloop/io/csv.hpp>
 
 #include <Eigen/Core>
@@ -60,8 +61,7 @@ template <class DU, class DY>
 [[nodiscard]] id_data make_id_data(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y, double dt = 1.0,
                                    Eigen::Index min_samples = 2) {
     detail::check_io(u, y, min_samples, "make_id_data");
-    if (!(dt > 0.0) || !std::isfinite(dt))
-        throw std::invalid_argument("make_id_data: the sample time must be positive and finite");
+    detail::require_sample_time("make_id_data", "dt", dt);
     return id_data{u.template cast<double>(), y.template cast<double>(), dt};
 }
 

@@ -295,8 +295,7 @@ subspace_result<Nx, Nu, Ny> subspace_identify(const Eigen::MatrixBase<DU>& u, co
         throw std::invalid_argument(std::string(who) + ": the data have " + std::to_string(u.cols()) + " input and " +
                                     std::to_string(y.cols()) + " output columns, the model " + std::to_string(Nu) +
                                     " and " + std::to_string(Ny) + " (rows are samples)");
-    if (!(opt.dt > 0.0) || !std::isfinite(opt.dt))
-        throw std::invalid_argument(std::string(who) + ": the sample time must be positive and finite");
+    detail::require_sample_time(who, "options.dt", opt.dt);
     const int i = choose_block_rows(opt.block_rows, Nx, u.rows(), Nu, Ny, who);
     const Eigen::MatrixXd ud = u.template cast<double>(), yd = y.template cast<double>();
     const Eigen::VectorXd su = channel_rms(ud, who, "input"), sy = channel_rms(yd, who, "output");

@@ -12,18 +12,11 @@
 
 namespace sloop {
 
-namespace detail {
-template <class S>
-void check_sample_time(S dt, const char* who) {
-    if (!(value_of(dt) > 0.0) || !is_finite(dt))
-        throw std::invalid_argument(std::string(who) + ": the sample time must be positive and finite");
-}
-}  // namespace detail
 
 // Exact for an input held constant over each sample.
 template <class S, int Nx, int Nu, int Ny>
 [[nodiscard]] discrete_state_space<S, Nx, Nu, Ny> zoh(const state_space<S, Nx, Nu, Ny>& p, S dt) {
-    detail::check_sample_time(dt, "zoh");
+    detail::require_sample_time("zoh", "dt", dt);
     constexpr int Na = Nx + Nu;
     matrix<S, Na, Na> m = matrix<S, Na, Na>::Zero();
     m.template topLeftCorner<Nx, Nx>() = p.A * dt;
@@ -42,7 +35,7 @@ template <class S, int Nx, int Nu, int Ny>
 // MATLAB's c2d(..., 'tustin') (state coordinates differ by a scaling).
 template <class S, int Nx, int Nu, int Ny>
 [[nodiscard]] discrete_state_space<S, Nx, Nu, Ny> tustin(const state_space<S, Nx, Nu, Ny>& p, S dt) {
-    detail::check_sample_time(dt, "tustin");
+    detail::require_sample_time("tustin", "dt", dt);
     using M = matrix<S, Nx, Nx>;
     const M id = M::Identity();
     const Eigen::PartialPivLU<M> lu(id - p.A * (dt / S(2)));

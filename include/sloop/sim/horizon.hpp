@@ -1,6 +1,7 @@
 #pragma once
 // The time grid of a sampled simulation: a sample time and a duration.
 
+#include <sloop/blocks/static_blocks.hpp>
 #include <sloop/core/types.hpp>
 
 #include <cmath>
@@ -20,8 +21,7 @@ struct horizon {
     }
 
     void validate() const {
-        if (!(value_of(dt) > 0.0) || !is_finite(dt))
-            throw std::invalid_argument("horizon: dt must be positive and finite");
+        detail::require_sample_time("horizon", "dt", dt);
         if (!(value_of(duration) >= 0.0) || !is_finite(duration))
             throw std::invalid_argument("horizon: duration must be non-negative and finite");
         if (value_of(duration) / value_of(dt) > 1e12)

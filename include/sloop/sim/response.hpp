@@ -3,6 +3,7 @@
 // input between samples rebuilt by zero-order hold, first-order hold, or
 // band-limited (trigonometric) interpolation of a periodic record.
 
+#include <sloop/blocks/static_blocks.hpp>
 #include <sloop/core/concepts.hpp>
 #include <sloop/sim/stepper.hpp>
 
@@ -76,7 +77,7 @@ template <Plant P>
     using X = typename P::state_type;
     if (u.size() < 2) throw std::invalid_argument("response: the input record needs at least two samples");
     if (!u.allFinite()) throw std::invalid_argument("response: the input record holds a non-finite sample");
-    if (!(dt > 0.0) || !std::isfinite(dt)) throw std::invalid_argument("response: dt must be positive and finite");
+    detail::require_sample_time("response", "dt", dt);
     if (opt.substeps < 1 || opt.periods < 1) throw std::invalid_argument("response: substeps and periods must be >= 1");
     const Eigen::Index n = u.size();
     Eigen::Matrix<S, Eigen::Dynamic, 1> y(n);
