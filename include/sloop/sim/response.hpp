@@ -106,7 +106,7 @@ template <Plant P>
     const Eigen::Index l = 2 * opt.substeps;
     const S h = S(dt / opt.substeps);
     X x = plant.initial_state();
-    auto at = [&](Eigen::Index i) { return vector<S, 1>::Constant(S(fine(i % (n * l)))); };
+    auto at = [&](Eigen::Index i) -> vector<S, 1> { return vector<S, 1>::Constant(S(fine(i % (n * l)))); };
     for (long long i = 0; i < total; ++i) {
         const Eigen::Index k = static_cast<Eigen::Index>(i % n);
         if (i >= first_kept) y(static_cast<Eigen::Index>(i - first_kept)) = plant.output(x, at(k * l))(0);
@@ -116,11 +116,7 @@ template <Plant P>
             const Eigen::Index je = j + 2;
             // The step's end node: the next sample's first node, wrapping only for a periodic record.
             const auto u1 = (je < n * l || opt.periods > 1 || opt.hold == input_hold::band_limited) ? at(je) : at(n * l - 1);
-            const X k1 = plant.derivative(x, u0);
-            const X k2 = plant.derivative(X(x + (h / S(2)) * k1), um);
-            const X k3 = plant.derivative(X(x + (h / S(2)) * k2), um);
-            const X k4 = plant.derivative(X(x + h * k3), u1);
-            x = x + (h / S(6)) * (k1 + S(2) * k2 + S(2) * k3 + k4);
+            detail::rk4_step(plant, x, h, u0, um, u1);
         }
         if (!all_finite(x)) throw std::runtime_error("response: the plant's state is no longer finite (it diverged)");
     }

@@ -41,6 +41,22 @@ struct zoh_stepper {
     void advance(state_type& x, const vector<K, Nu>& u) const { x = A * x + B * u; }
 };
 
+namespace detail {
+
+// One classical Runge-Kutta step of length h for x' = f(x, u(t)), given the
+// input at the step's start, midpoint and end (all three equal for a held
+// input). The one RK4 of the library: rk4_stepper and response() call it.
+template <class P, class X, class S, class U>
+void rk4_step(const P& plant, X& x, S h, const U& u0, const U& um, const U& u1) {
+    const X k1 = plant.derivative(x, u0);
+    const X k2 = plant.derivative(X(x + (h / S(2)) * k1), um);
+    const X k3 = plant.derivative(X(x + (h / S(2)) * k2), um);
+    const X k4 = plant.derivative(X(x + h * k3), u1);
+    x = x + (h / S(6)) * (k1 + S(2) * k2 + S(2) * k3 + k4);
+}
+
+}  // namespace detail
+
 struct rk4_options {
     int substeps = 8;
 };
@@ -56,13 +72,7 @@ struct rk4_stepper {
     [[nodiscard]] state_type initial_state() const { return plant.initial_state(); }
     [[nodiscard]] auto output(const state_type& x, const vector<K, P::inputs>& u) const { return plant.output(x, u); }
     void advance(state_type& x, const vector<K, P::inputs>& u) const {
-        for (int i = 0; i < substeps; ++i) {
-            const state_type k1 = plant.derivative(x, u);
-            const state_type k2 = plant.derivative(x + (h / K(2)) * k1, u);
-            const state_type k3 = plant.derivative(x + (h / K(2)) * k2, u);
-            const state_type k4 = plant.derivative(x + h * k3, u);
-            x = x + (h / K(6)) * (k1 + K(2) * k2 + K(2) * k3 + k4);
-        }
+        for (int i = 0; i < substeps; ++i) detail::rk4_step(plant, x, h, u, u, u);
     }
 };
 
