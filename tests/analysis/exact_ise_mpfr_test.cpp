@@ -11,6 +11,7 @@
 #include <unsupported/Eigen/MPRealSupport>
 #include <Eigen/LU>
 
+#include "mp_reference.hpp"
 #include "paper_loop.hpp"
 
 namespace {
@@ -83,52 +84,15 @@ mp_loop build(double kp_, double ki_, double kd_, double tf_) {
     return L;
 }
 
-mmat lyap(const mmat& a, const mmat& q) {  // a' P + P a + q = 0
-    const int n = static_cast<int>(a.rows());
-    mmat k = mmat::Zero(n * n, n * n);
-    const mmat id = mmat::Identity(n, n);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-            for (int p = 0; p < n; ++p)
-                for (int s = 0; s < n; ++s)
-                    k(i * n + p, j * n + s) = a(j, i) * id(p, s) + id(i, j) * a(s, p);
-    mvec rhs(n * n);
-    for (int i = 0; i < n; ++i)
-        for (int p = 0; p < n; ++p) rhs(i * n + p) = -q(i, p);
-    const mvec v = k.fullPivLu().solve(rhs);
-    mmat P(n, n);
-    for (int i = 0; i < n; ++i)
-        for (int p = 0; p < n; ++p) P(i, p) = v(i * n + p);
-    return P;
-}
-
-mmat expm_mp(const mmat& a) {
-    mp nrm = 0;
-    for (int j = 0; j < a.cols(); ++j) nrm = mpfr::max(nrm, a.col(j).cwiseAbs().sum());
-    int s = 0;
-    while (nrm > mp("1e-3")) {
-        nrm /= 2;
-        ++s;
-    }
-    const mmat x = a / mpfr::pow(mp(2), s);
-    mmat e = mmat::Identity(a.rows(), a.cols()), term = e;
-    for (int k = 1; k < 40; ++k) {
-        term = (term * x / mp(k)).eval();
-        e += term;
-    }
-    for (int i = 0; i < s; ++i) e = (e * e).eval();
-    return e;
-}
-
 // ISE of the unit step over [0, T) (T < 0: infinite), scaled by amp^2.
 double reference_ise(double kp, double ki, double kd, double tf, double amp, double T) {
     const mp_loop L = build(kp, ki, kd, tf);
     const mvec xss = -L.a.fullPivLu().solve(L.b);
     const mvec d0 = L.x0 - xss;
-    const mmat P = lyap(L.a, L.c.transpose() * L.c);
+    const mmat P = sloop_test::mp_lyap(L.a, L.c.transpose() * L.c);
     mp j = (d0.transpose() * P * d0)(0, 0);
     if (T > 0) {
-        const mvec dT = expm_mp(L.a * mp(T)) * d0;
+        const mvec dT = sloop_test::mp_expm(L.a * mp(T)) * d0;
         j -= (dT.transpose() * P * dT)(0, 0);
     }
     return (j * mp(amp) * mp(amp)).toDouble();
@@ -142,8 +106,13 @@ TEST_CASE("exact_ise of the paper's stiff loops matches a 256-bit computation", 
     struct gains {
         double kp, ki, kd, tf;
     };
+    // The last rows are issue 14's item 3: the nominal gains with a filter of
+    // 1e-6 and 1e-8 s lost 1.5e-8 and 6.3e-6 (the filter state's command
+    // (kp + kd/tf) e - (kd/tf) w rounded kp away when A was assembled, and the
+    // eigen-decomposition of the stiff matrix lost the slow poles).
     const gains cases[] = {{10.3147, 6.0e3, 2.4951, 0.0}, {10.3147, 6.0e3, 2.4951, 1e-5}, {2, 8, 5, 0.0},
-                           {2, 8, 5, 1e-5},           {10.3147, 6.0e3, 2.4951, 1e-7}};
+                           {2, 8, 5, 1e-5},           {10.3147, 6.0e3, 2.4951, 1e-7}, {2, 8, 5, 1e-6},
+                           {2, 8, 5, 1e-8},           {10.3147, 6.0e3, 2.4951, 1e-9}, {2, 8, 5, 1e-10}};
     for (const auto& g : cases) {
         step<double> s;
         s.amplitude = 1.5e-6;
@@ -156,7 +125,10 @@ TEST_CASE("exact_ise of the paper's stiff loops matches a 256-bit computation", 
             INFO("gains " << g.kp << ' ' << g.ki << ' ' << g.kd << " tf " << g.tf << " T " << T << " got " << got
                           << " want " << want << " rel " << rel);
             WARN("stiff-case relative error " << rel << " (kd " << g.kd << ", tf " << g.tf << ", T " << T << ")");
-            CHECK(rel < (g.tf == 1e-7 ? 1e-8 : 1e-9));  // tf 1e-7: poles 12 decades apart
+            // One-ulp changes of the inputs move these answers by at most 2e-13
+            // (issue 14); measured at most 6e-11 (docs/analysis.md), so 1e-9,
+            // the accuracy goal, holds with a margin for another CPU's rounding.
+            CHECK(rel < 1e-9);
         }
     }
 }

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 using namespace sloop;
 using sloop_test::max_rel_error;
@@ -208,4 +209,45 @@ TEST_CASE("expm rejects non-finite input", "[expm][errors]") {
     CHECK_THROWS_WITH(expm(a), Catch::Contains("non-finite"));
     a(0, 1) = std::numeric_limits<double>::infinity();
     CHECK_THROWS_AS(expm(a), std::domain_error);
+}
+
+TEST_CASE("expm of a dynamic-size matrix (fixed maximum) agrees with the fixed-size one", "[expm][dynamic]") {
+    // The Van Loan blocks of exact_ise run on Matrix<double, Dynamic,
+    // Dynamic, 0, 34, 34>, whose products and LU are plain loops rather than
+    // Eigen's kernels. Both paths are compared with the 256-bit reference on
+    // random normal and graded matrices, and with each other: the same
+    // algorithm in a different summation order may differ by rounding only.
+    sloop_test::use_mp_precision();
+    using dyn = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 34, 34>;
+    std::mt19937_64 g(2024);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int compared = 0;
+    for (int c = 0; c < 40; ++c) {
+        matrix<double, 5, 5> a;
+        for (int i = 0; i < 5; ++i)
+            for (int j = 0; j < 5; ++j) a(i, j) = u(g);
+        if (c % 2 == 1) {  // graded: entries over eight decades, eigenvalues to about -1e4
+            for (int i = 0; i < 5; ++i) {
+                a.row(i) *= std::pow(10.0, 2.0 * i - 4.0);
+                a(i, i) -= std::pow(10.0, i);
+            }
+        }
+        const matrix<double, 5, 5> fixed = expm(a);
+        const dyn d = expm(dyn(a));
+        REQUIRE(d.rows() == 5);
+        REQUIRE(d.cols() == 5);
+        const auto ref = mp_expm(to_mp(a));
+        const double ef = max_rel_error(fixed, ref, 1e-12), ed = max_rel_error(d, ref, 1e-12);
+        INFO("case " << c << ": fixed " << ef << ", dynamic " << ed);
+        CHECK(ed <= 4.0 * ef + 64.0 * eps);  // no worse than the fixed path beyond rounding
+        CHECK(ed < 1e-11);
+        ++compared;
+    }
+    CHECK(compared == 40);
+    // and a 2x2 inside the same 34x34 maximum
+    matrix<double, 2, 2> s;
+    s << 0, 1, -1.9512e7 * 1e-4, -57018 * 1e-4;
+    const dyn ds = expm(dyn(s));
+    CHECK(max_rel_error(ds, mp_expm(to_mp(s))) < 1e-13);
+    CHECK_THROWS_AS(expm(dyn(2, 3)), std::invalid_argument);
 }

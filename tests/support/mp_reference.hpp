@@ -7,6 +7,7 @@
 #include <unsupported/Eigen/MPRealSupport>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 namespace sloop_test {
 
@@ -22,9 +23,12 @@ inline mp_matrix mp_expm(const mp_matrix& a) {
         for (Eigen::Index i = 0; i < a.rows(); ++i) col += mpfr::abs(a(i, j));
         if (col > norm) norm = col;
     }
+    // Scaled to a norm of at most 2^-8, the Taylor terms fall by 2^-8 or
+    // more each: the series stops once a term is below 2^-(precision + 8)
+    // (at most 40 terms at 256 bits).
     int s = 0;
     mp scaled_norm = norm;
-    while (scaled_norm > mp(0.25)) {
+    while (scaled_norm > mp(1.0 / 256)) {
         scaled_norm /= 2;
         ++s;
     }
@@ -32,12 +36,36 @@ inline mp_matrix mp_expm(const mp_matrix& a) {
     const auto n = a.rows();
     mp_matrix sum = mp_matrix::Identity(n, n);
     mp_matrix term = mp_matrix::Identity(n, n);
-    for (int k = 1; k < 120; ++k) {
+    const mp small = mpfr::pow(mp(2), -static_cast<long>(mp::get_default_prec()) - 8);
+    for (int k = 1; k < 200; ++k) {
         term = (term * x) / mp(k);
         sum += term;
+        if (term.cwiseAbs().maxCoeff() < small) break;
     }
     for (int i = 0; i < s; ++i) sum = (sum * sum).eval();
     return sum;
+}
+
+// The solution P of a' P + P a + q = 0 (a Hurwitz), from the Kronecker
+// form solved by full-pivoting LU in MPFR: the cost of an ISE integral over
+// an infinite horizon, x0' P x0, independent of any eigen-decomposition.
+inline mp_matrix mp_lyap(const mp_matrix& a, const mp_matrix& q) {
+    const Eigen::Index n = a.rows();
+    mp_matrix k = mp_matrix::Zero(n * n, n * n);
+    for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < n; ++j)
+            for (Eigen::Index p = 0; p < n; ++p) {
+                k(i * n + p, j * n + p) += a(j, i);
+                k(i * n + p, i * n + j) += a(j, p);
+            }
+    Eigen::Matrix<mp, Eigen::Dynamic, 1> rhs(n * n);
+    for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index p = 0; p < n; ++p) rhs(i * n + p) = -q(i, p);
+    const Eigen::Matrix<mp, Eigen::Dynamic, 1> v = k.fullPivLu().solve(rhs);
+    mp_matrix P(n, n);
+    for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index p = 0; p < n; ++p) P(i, p) = v(i * n + p);
+    return P;
 }
 
 template <class Derived>

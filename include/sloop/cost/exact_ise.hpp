@@ -8,63 +8,67 @@
 #include <sloop/cost/van_loan.hpp>
 #include <sloop/reference/references.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace sloop {
 
 struct exact_ise_options {
     // Beyond this eigenvector condition number the modal sum is abandoned
-    // for the Schur-free fallback (Van Loan blocks and a Kronecker Lyapunov solve).
+    // for the Van Loan fallback (block exponentials; the infinite tail by doubling).
     double max_modal_condition = 1e10;
     long long max_segments = 10'000'000;
 };
 
 namespace detail {
 
-template <int N, class R>
-double exact_ise_modal(const linear_loop_model<N>& m, const modal_loop<N>& ml, const R& ref, double horizon,
-                       long long max_segments) {
-    typename modal_loop<N>::cvec alpha = modal_loop<N>::cvec::Zero(ml.n);
-    double t = 0.0, r_prev = 0.0;
-    real_w sum = 0.0L;
-    const bool infinite = std::isinf(horizon);
+// The one walk over the reference that both exact methods share. The
+// reference's segments come by index (segments_of: each edge computed once
+// from the period index, never by re-reading value(t) at an edge), so a
+// piece is never integrated at the level of its neighbour.
+// method.piece(dr, r, h): the reference jumps by dr to r and holds for h
+// seconds (+inf for the tail of an infinite horizon); false means +inf.
+template <class R, class Method>
+double walk_reference(const R& ref, double horizon, long long max_segments, Method& method) {
+    auto segments = segments_of(ref);
+    double r_prev = 0.0;  // a loop starts at rest: the reference is 0 before t = 0
     for (long long k = 0;; ++k) {
         if (k >= max_segments)
-            throw std::domain_error("exact_ise: the reference changes more than max_segments times");
-        const double r = static_cast<double>(ref.value(t));
-        if (!std::isfinite(r)) throw std::invalid_argument("exact_ise: the reference is not finite");
-        alpha += ml.q * static_cast<real_w>(r - r_prev);
+            throw std::domain_error("exact_ise: the reference changes more than max_segments = " +
+                                    std::to_string(max_segments) + " times within the horizon");
+        const auto seg = segments.next();
+        const double start = static_cast<double>(seg.start), end = static_cast<double>(seg.end);
+        const double r = static_cast<double>(seg.value);
+        if (!std::isfinite(r))
+            throw std::invalid_argument("exact_ise: the reference is " + format_number(r) + " on [" +
+                                        format_number(start) + ", " + format_number(end) +
+                                        "), expected a finite value");
+        if (!(end > start))
+            throw std::domain_error("exact_ise: a reference segment [" + format_number(start) + ", " +
+                                    format_number(end) + ") is empty, expected the segments to advance");
+        const double stop = std::min(end, horizon);
+        if (!method.piece(r - r_prev, r, stop - start)) return std::numeric_limits<double>::infinity();
         r_prev = r;
-        double next = static_cast<double>(ref.next_change(t));
-        if (!(next > t)) throw std::domain_error("exact_ise: reference next_change(t) does not advance");
-        if (next >= horizon) next = horizon;
-        const double h = next - t;
-        const real_w es = ml.e_ss * static_cast<real_w>(r);
-        if (std::isinf(h)) {
-            for (int i = 0; i < ml.n; ++i)
-                if (!(ml.lambda(i).real() < 0.0L)) return std::numeric_limits<double>::infinity();
-            if (es != 0.0L) return std::numeric_limits<double>::infinity();
-        }
-        sum += modal_segment(ml, alpha, es, static_cast<real_w>(h));
-        if (!std::isfinite(sum)) return std::numeric_limits<double>::infinity();
-        if (next >= horizon) break;
-        for (int i = 0; i < ml.n; ++i) alpha(i) *= std::exp(ml.lambda(i) * static_cast<real_w>(h));
-        t = next;
+        if (stop >= horizon) return method.total();
     }
-    (void)infinite;
-    (void)m;
-    return sum < 0.0L ? 0.0 : static_cast<double>(sum);
 }
 
 template <int N, class R>
 double exact_ise_model(const linear_loop_model<N>& m, const R& ref, double horizon, const exact_ise_options& opt) {
-    if (!(horizon >= 0.0)) throw std::invalid_argument("exact_ise: the horizon must be non-negative");
+    check_exact_ise_size<N>();
+    validate_if_able(ref);
+    if (!(horizon >= 0.0))
+        throw parameter_error("exact_ise", "horizon", horizon, "a time >= 0 (s; +inf for the infinite horizon)");
     if (horizon == 0.0) return 0.0;
-    if (const auto ml = make_modal(m, opt.max_modal_condition))
-        return exact_ise_modal(m, *ml, ref, horizon, opt.max_segments);
-    return exact_ise_van_loan(m, ref, horizon, opt.max_segments);
+    if (const auto ml = make_modal(m, opt.max_modal_condition)) {
+        modal_method<> method(*ml);
+        return walk_reference(ref, horizon, opt.max_segments, method);
+    }
+    van_loan_method<> method(m);
+    return walk_reference(ref, horizon, opt.max_segments, method);
 }
 
 }  // namespace detail

@@ -3,7 +3,7 @@
 // J = integral (X - X*)^2 dt), IAE and ITAE, each the rectangle sum over the
 // controller samples. A loop that diverges costs +inf, never NaN.
 
-#include <sloop/sim/run.hpp>
+#include <sloop/loop/run.hpp>
 
 #include <cmath>
 #include <limits>

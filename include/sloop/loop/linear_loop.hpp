@@ -41,6 +41,9 @@ struct linear_loop_model {
     // an ideal derivative on the error puts into the plant, integrated exactly.
     vector<double, N> jump = vector<double, N>::Zero();
     bool ideal_derivative = false;
+    // The filter state (filter_index) is the filtered derivative q rather
+    // than the filter's input memory w (linear_closed_loop says when).
+    bool filter_is_derivative = false;
 };
 
 template <class L>
@@ -134,6 +137,23 @@ template <class L>
         if (zi >= 0) ku(zi) = c.ki / den;
         lu = c.kp / den;
         if (on_error) m.jump.template head<Nx>() = b * (c.kd / den);
+    } else if (wi >= 0 && d == 0.0) {
+        // A filtered derivative and no feedthrough: the filter's state is its
+        // output q, the filtered derivative of din (e or -y), so that
+        // u = kp e + ki z + kd q. The textbook state w (tf w' = din - w,
+        // u = (kp + kd/tf) e - (kd/tf) w + ...) puts kd/tf into the plant's
+        // rows, where it cancels against the w column: at tf = 1e-8 on the
+        // paper's plant those entries are 3e24 next to a plant entry of 2e7,
+        // and the slow poles came out 6e-6 wrong in relative terms (issue 14,
+        // item 3). With q the plant's rows hold kp and kd only; the stiffness
+        // 1/tf sits on q's own row, where it belongs. q = (din - w)/tf, so
+        // tf q' = d/dt(din) - q, d/dt(din) = -C x' between reference jumps,
+        // and a jump of r by dr makes q jump by dr/tf when din = e.
+        ku.template head<Nx>() = -c.kp * C;
+        if (zi >= 0) ku(zi) = c.ki;
+        ku(wi) = c.kd;
+        lu = c.kp;
+        m.filter_is_derivative = true;
     } else {
         // u = ke e + km (-y) + ki z + cw w, e = r - y, y = C x + d u
         const bool filt = wi >= 0;
@@ -164,7 +184,13 @@ template <class L>
         m.A.row(zi) = m.ce;
         m.B(zi) = m.de;
     }
-    if (wi >= 0) {
+    if (wi >= 0 && m.filter_is_derivative) {
+        // tf q' = -C x' - q (x' is the plant's rows of A and B just assembled)
+        m.A.row(wi) = -(C * m.A.template topRows<Nx>()) / c.tf;
+        m.A(wi, wi) -= 1.0 / c.tf;
+        m.B(wi) = -(C * m.B.template head<Nx>())(0, 0) / c.tf;
+        if (on_error) m.jump(wi) = 1.0 / c.tf;
+    } else if (wi >= 0) {
         // tf w' = din - w, din = e or -y
         const matrix<double, 1, N> din = on_error ? m.ce : matrix<double, 1, N>(-m.cy);
         const double dr = on_error ? m.de : -m.dy;
