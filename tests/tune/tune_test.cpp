@@ -15,6 +15,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 using namespace sloop;
@@ -182,6 +183,12 @@ TEST_CASE("scenario A: exact ISE of the continuous loop as a value-only cost", "
     CHECK_THROWS_AS(tune(loop, cost, bfgs{}, lo, hi), std::invalid_argument);
     const auto f = tune(loop, cost, bfgs{.gradient = gradient_source::finite_differences}, lo, hi);
     CHECK(f.cost < f.start_cost);
+    // The start loop is checked once: a start gain that is not finite names itself.
+    auto bad = nominal(0.0);
+    bad.ki = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(tune(loop.with_controller(bad), cost, nelder_mead{}, lo, hi), Catch::Contains("pid: ki = nan"));
+    CHECK_THROWS_WITH(tune(loop, cost, nelder_mead{}, Eigen::Vector3d(0.1, 1.0, -std::numeric_limits<double>::infinity()), hi),
+                      Catch::Contains("tune: lower[2] = -inf"));
 }
 
 TEST_CASE("gains are searched in a scaled space", "[tune][scaling]") {
@@ -197,4 +204,14 @@ TEST_CASE("gains are searched in a scaled space", "[tune][scaling]") {
     CHECK((m.to_gains(z) - g).cwiseAbs().maxCoeff() < 1e-12 * 100);
     CHECK_THROWS_AS(gain_map<3>(Eigen::Vector3d(0, 1, 1), Eigen::Vector3d(1, 2, 3), gain_scaling::logarithmic),
                     std::invalid_argument);
+    // bad bounds name the bound, its index and its value
+    const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+    CHECK_THROWS_WITH(gain_map<3>(Eigen::Vector3d(0, 1, 1), Eigen::Vector3d(1, 2, 3), gain_scaling::logarithmic),
+                      Catch::Contains("tune: lower[0] = 0, expected a bound > 0"));
+    CHECK_THROWS_WITH(gain_map<3>(Eigen::Vector3d(0, nan, 1), Eigen::Vector3d(1, 2, 3), gain_scaling::automatic),
+                      Catch::Contains("tune: lower[1] = nan"));
+    CHECK_THROWS_WITH(gain_map<3>(Eigen::Vector3d(0, 1, 1), Eigen::Vector3d(1, 2, inf), gain_scaling::affine),
+                      Catch::Contains("tune: upper[2] = inf"));
+    CHECK_THROWS_WITH(gain_map<3>(Eigen::Vector3d(0, 3, 1), Eigen::Vector3d(1, 2, 3), gain_scaling::affine),
+                      Catch::Contains("tune: lower[1] = 3, expected a bound <= upper[1] = 2"));
 }

@@ -71,8 +71,12 @@ inline Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, shared_eigen_ca
     return d;
 }
 
-// Eigenvalues of a (balanced here) into out[0..n). Not a template.
-inline void shared_eigenvalues(shared_eigen_matrix a, std::complex<double>* out, const char* who) {
+// Eigenvalues of a (balanced here) into out[0..n). Instantiated once per
+// translation unit whatever the loop sizes, and only in one that calls it
+// (the defaulted template parameter: an inline non-template would build
+// Eigen's solver in every file that includes this header).
+template <class = void>
+void shared_eigenvalues(shared_eigen_matrix a, std::complex<double>* out, const char* who) {
     if (!a.allFinite()) throw std::domain_error(std::string(who) + ": the matrix has a non-finite entry");
     if (a.rows() == 0) return;
     (void)balance_shared(a);
@@ -168,7 +172,8 @@ using shared_eigen_row = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajo
 // on the null space of c, c a, ..., c a^(r-1). From zeros and gain every
 // coefficient keeps its relative accuracy where the Faddeev-LeVerrier traces
 // cancel on a stiff plant. a should be balanced (b, c transformed with it).
-inline int transfer_numerator(const shared_eigen_matrix& a, const shared_eigen_vector& b, const shared_eigen_row& c,
+template <class = void>
+int transfer_numerator(const shared_eigen_matrix& a, const shared_eigen_vector& b, const shared_eigen_row& c,
                               double d, double* num) {
     const auto n = a.rows();
     std::array<std::complex<double>, shared_eigen_capacity> z{};

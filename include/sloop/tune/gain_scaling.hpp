@@ -4,12 +4,14 @@
 // coordinate -- affine onto [0, 1], or log10 when its bounds are positive
 // and wide -- and the policy never sees the user's units.
 
+#include <sloop/blocks/static_blocks.hpp>
 #include <sloop/core/types.hpp>
 #include <sloop/optim/bounds.hpp>
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 namespace sloop {
@@ -28,11 +30,15 @@ struct gain_map {
 
     gain_map(const vector<double, N>& lo, const vector<double, N>& hi, gain_scaling s) : lower(lo), upper(hi) {
         for (int i = 0; i < N; ++i) {
-            if (!std::isfinite(lo(i)) || !std::isfinite(hi(i)))
-                throw std::invalid_argument("tune: gain bounds must be finite");
-            if (!(lo(i) <= hi(i))) throw std::invalid_argument("tune: a lower gain bound exceeds its upper bound");
+            const std::string at = "[" + std::to_string(i) + "]";
+            if (!std::isfinite(lo(i))) throw detail::parameter_error("tune", "lower" + at, lo(i), "a finite gain bound");
+            if (!std::isfinite(hi(i))) throw detail::parameter_error("tune", "upper" + at, hi(i), "a finite gain bound");
+            if (!(lo(i) <= hi(i)))
+                throw detail::parameter_error("tune", "lower" + at, lo(i),
+                                              "a bound <= upper" + at + " = " + detail::format_number(hi(i)));
             if (s == gain_scaling::logarithmic && !(lo(i) > 0.0))
-                throw std::invalid_argument("tune: logarithmic gain scaling needs positive lower bounds");
+                throw detail::parameter_error("tune", "lower" + at, lo(i),
+                                              "a bound > 0 (logarithmic gain scaling takes log10 of it)");
             logarithmic(i) = s == gain_scaling::logarithmic ||
                              (s == gain_scaling::automatic && lo(i) > 0.0 && hi(i) >= 100.0 * lo(i));
         }
