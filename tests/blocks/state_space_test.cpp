@@ -40,5 +40,5 @@ TEST_CASE("state_space validates its matrices, naming the entry", "[blocks][erro
     CHECK_THROWS_WITH(q.validate(), Catch::StartsWith("state_space: D(0) = -inf"));
     discrete_state_space<double, 1, 1, 1> d;
     d.dt = 0.0;
-    CHECK_THROWS_WITH(d.validate(), "discrete_state_space: dt = 0, expected a finite value > 0 (the sample time)");
+    CHECK_THROWS_WITH(d.validate(), "discrete_state_space: dt = 0, expected a finite sample time > 0 (s)");
 }

@@ -71,6 +71,10 @@ double exact_ise_model(const linear_loop_model<N>& m, const R& ref, double horiz
     return walk_reference(ref, horizon, opt.max_segments, method);
 }
 
+// The closed-loop coordinates of the exact ISE: the derivative filter's
+// state is its output (loop/linear_loop.hpp, linear_structure).
+inline constexpr linear_structure exact_ise_structure{.filter_output_state = true};
+
 }  // namespace detail
 
 // Infinite horizon: the reference must settle (a step); +inf when the loop is
@@ -78,7 +82,7 @@ double exact_ise_model(const linear_loop_model<N>& m, const R& ref, double horiz
 template <class L>
     requires PiecewiseConstantReference<typename L::reference_type>
 [[nodiscard]] double exact_ise(const L& loop, exact_ise_options opt = {}) {
-    return detail::exact_ise_model(linear_closed_loop(loop), loop.reference,
+    return detail::exact_ise_model(linear_closed_loop(loop, detail::exact_ise_structure), loop.reference,
                                    std::numeric_limits<double>::infinity(), opt);
 }
 
@@ -86,7 +90,7 @@ template <class L>
 template <class L>
     requires PiecewiseConstantReference<typename L::reference_type>
 [[nodiscard]] double exact_ise(const L& loop, double horizon, exact_ise_options opt = {}) {
-    return detail::exact_ise_model(linear_closed_loop(loop), loop.reference, horizon, opt);
+    return detail::exact_ise_model(linear_closed_loop(loop, detail::exact_ise_structure), loop.reference, horizon, opt);
 }
 
 }  // namespace sloop

@@ -19,6 +19,13 @@ namespace sloop {
 struct linear_structure {
     bool force_integrator = false;
     bool force_filter = false;
+    // With a filtered derivative and no plant feedthrough, make the filter's
+    // state its output q (the filtered derivative) instead of its input
+    // memory w. exact_ise asks for it: its long-double modal sums stay
+    // accurate on stiff filters only in these coordinates (issue 14, item
+    // 3). The double eigenvalues of closed_loop_poles are more accurate in
+    // the w coordinates at very large kd / tf, so that stays the default.
+    bool filter_output_state = false;
 };
 
 // Fixed maximum size N (plant states + integrator + derivative filter) and
@@ -137,7 +144,7 @@ template <class L>
         if (zi >= 0) ku(zi) = c.ki / den;
         lu = c.kp / den;
         if (on_error) m.jump.template head<Nx>() = b * (c.kd / den);
-    } else if (wi >= 0 && d == 0.0) {
+    } else if (wi >= 0 && d == 0.0 && st.filter_output_state) {
         // A filtered derivative and no feedthrough: the filter's state is its
         // output q, the filtered derivative of din (e or -y), so that
         // u = kp e + ki z + kd q. The textbook state w (tf w' = din - w,
