@@ -18,6 +18,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "roots_to_coefficients.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -67,15 +69,7 @@ struct generator {
         }
         if (chance(0.1)) poles[0] = uniform(200.0, 1000.0);
         // Characteristic polynomial s^n + a_{n-1} s^{n-1} + ... + a_0.
-        std::vector<std::complex<double>> c{1.0};
-        for (const auto& p : poles) {
-            std::vector<std::complex<double>> next(c.size() + 1, 0.0);
-            for (std::size_t i = 0; i < c.size(); ++i) {
-                next[i] += c[i];
-                next[i + 1] -= p * c[i];
-            }
-            c = next;
-        }
+        const auto c = sloop_test::coefficients_of_roots(poles);
         plant_t pl;
         for (int i = 0; i + 1 < live; ++i) pl.A(i, i + 1) = 1.0;
         for (int j = 0; j < live; ++j) pl.A(live - 1, j) = -c[static_cast<std::size_t>(live - j)].real();
