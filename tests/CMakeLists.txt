@@ -20,6 +20,13 @@ endfunction()
 # once and runs under ASan and UBSan; the compiler-only tests, the examples
 # and the main job stay in the release build.
 option(SLOOP_BUILD_UNIT_TESTS "build the Catch2 test executables of tests/<layer>/" ON)
+# A layer's test files share most of their instantiations (Eigen's solvers, the
+# analysis internals, Catch2): compiled together in batches of a few files,
+# each instantiation is compiled once per batch instead of once per file.
+# Measured on tests/ident under ASan and UBSan: 188 s of CPU as one unit
+# against 290 s as five (docs/performance.md).
+option(SLOOP_UNITY_TESTS "compile each layer's tests in batches of a few files" ON)
+set(SLOOP_UNITY_TESTS_BATCH 4 CACHE STRING "test files per unity batch (0: the whole layer)")
 file(GLOB SLOOP_TEST_LAYERS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 if(NOT SLOOP_BUILD_UNIT_TESTS)
   set(SLOOP_TEST_LAYERS "")
@@ -34,7 +41,12 @@ foreach(dir IN LISTS SLOOP_TEST_LAYERS)
     continue()
   endif()
   add_executable(sloop_${layer}_tests ${sources})
+  list(APPEND SLOOP_UNIT_TEST_TARGETS sloop_${layer}_tests)
   sloop_test_target(sloop_${layer}_tests)
+  if(SLOOP_UNITY_TESTS)
+    set_target_properties(sloop_${layer}_tests PROPERTIES UNITY_BUILD ON
+                          UNITY_BUILD_BATCH_SIZE ${SLOOP_UNITY_TESTS_BATCH})
+  endif()
   target_include_directories(sloop_${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(sloop_${layer}_tests PRIVATE Catch2::Catch2WithMain)
   if(EXISTS ${dir}/extra.cmake)
@@ -43,6 +55,15 @@ foreach(dir IN LISTS SLOOP_TEST_LAYERS)
   catch_discover_tests(sloop_${layer}_tests TEST_PREFIX "${layer}: "
                        PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
 endforeach()
+
+# One target for every layer's executable: `cmake --build --target
+# sloop_unit_tests` builds them in parallel (a list of targets on the command
+# line is built one target after the other by the Makefile generator, and a
+# layer in unity batches has only one to three files to spread over the jobs).
+if(SLOOP_UNIT_TEST_TARGETS)
+  add_custom_target(sloop_unit_tests)
+  add_dependencies(sloop_unit_tests ${SLOOP_UNIT_TEST_TARGETS})
+endif()
 
 # The fuzz harnesses replay their seed corpus as tests (tests/fuzz/run-fuzz fuzzes).
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)

@@ -12,6 +12,8 @@
 
 #include "paper_loop.hpp"
 
+namespace analysis_contract_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 TEST_CASE("the issue's contract compiles and gives consistent answers", "[contract]") {
@@ -49,3 +51,4 @@ TEST_CASE("the issue's contract compiles and gives consistent answers", "[contra
     CHECK_FALSE(rh2.stable);
     CHECK(rh2.epsilon_used);
 }
+}  // namespace analysis_contract_test

@@ -14,6 +14,8 @@
 #include "mp_reference.hpp"
 #include "paper_loop.hpp"
 
+namespace analysis_exact_ise_mpfr_test {  // the names of this file stay its own in a unity build
+
 namespace {
 
 using mp = mpfr::mpreal;
@@ -132,3 +134,4 @@ TEST_CASE("exact_ise of the paper's stiff loops matches a 256-bit computation", 
         }
     }
 }
+}  // namespace analysis_exact_ise_mpfr_test

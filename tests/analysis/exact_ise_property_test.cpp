@@ -35,6 +35,8 @@
 #include <utility>
 #include <vector>
 
+namespace analysis_exact_ise_property_test {  // the names of this file stay its own in a unity build
+
 namespace {
 
 using mp = mpfr::mpreal;
@@ -502,3 +504,4 @@ TEST_CASE("exact_ise against an independent MPFR computation over random loops a
     CHECK(cases > 200);
     CHECK(conditioned <= 3);  // ill-conditioned cases stay the exception
 }
+}  // namespace analysis_exact_ise_property_test

@@ -14,6 +14,8 @@
 #include <limits>
 #include <random>
 
+namespace analysis_exact_ise_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 using sloop_test::make_pid;
 
@@ -249,3 +251,4 @@ TEST_CASE("exact_ise checks the reference and the horizon (issue 17)", "[exact_i
     few.max_segments = 10;
     CHECK_THROWS_WITH(exact_ise(base, 100.0, few), Catch::Contains("max_segments = 10"));
 }
+}  // namespace analysis_exact_ise_test

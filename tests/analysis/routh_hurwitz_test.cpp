@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+namespace analysis_routh_hurwitz_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -246,3 +248,4 @@ TEST_CASE("Jury is exact next to the unit circle", "[jury]") {
     // last / lead of z^3 - ... : the product of the roots (0.5 * 0.25) with the sign (-1)^3
     CHECK(r.reflection[0] == Approx(-0.125));
 }
+}  // namespace analysis_routh_hurwitz_test

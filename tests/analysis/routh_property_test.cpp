@@ -19,6 +19,8 @@
 #include <random>
 #include <vector>
 
+namespace analysis_routh_property_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -264,3 +266,4 @@ TEST_CASE("routh_hurwitz on stiff polynomials in double agrees with its roots", 
     }
     CHECK(checked == 300);
 }
+}  // namespace analysis_routh_property_test

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <random>
 
+namespace analysis_sampled_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 using sloop_test::make_pid;
 
@@ -105,3 +107,4 @@ TEST_CASE("Jury on the sampled polynomial agrees next to the unit circle (issue 
     CHECK_FALSE(sampled_stable(out, 1e-6));
     CHECK_FALSE(jury(sampled_characteristic_polynomial(out, 1e-6)).stable);
 }
+}  // namespace analysis_sampled_test

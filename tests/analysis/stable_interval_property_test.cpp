@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+namespace analysis_stable_interval_property_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -308,3 +310,4 @@ TEST_CASE("stable_interval matches eigenvalue sweeps on random normal and stiff 
                                           << " unclear), " << st->bounds << " bounds (" << st->wrong_bounds
                                           << " wrong), worst bound error " << st->worst_bound);
 }
+}  // namespace analysis_stable_interval_property_test

@@ -13,6 +13,8 @@
 #include <limits>
 #include <string>
 
+namespace analysis_stable_interval_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 using sloop_test::make_pid;
 
@@ -121,3 +123,4 @@ TEST_CASE("stable_interval checks its gain and says when no gain is stable (issu
     filtered.controller.tf = 1e-5;
     CHECK_NOTHROW(stable_interval(filtered, &pid<double>::kd));
 }
+}  // namespace analysis_stable_interval_test

@@ -5,6 +5,8 @@
 
 #include <limits>
 
+namespace blocks_state_space_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 TEST_CASE("state_space evaluates A x + B u and C x + D u", "[blocks]") {
@@ -42,3 +44,4 @@ TEST_CASE("state_space validates its matrices, naming the entry", "[blocks][erro
     d.dt = 0.0;
     CHECK_THROWS_WITH(d.validate(), "discrete_state_space: dt = 0, expected a finite sample time > 0 (s)");
 }
+}  // namespace blocks_state_space_test

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+namespace blocks_static_blocks_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 using v1 = vector<double, 1>;
 
@@ -64,3 +66,4 @@ TEST_CASE("gain and saturation validate their parameters", "[blocks][errors]") {
                       Catch::StartsWith("saturation: lower = 180"));
     CHECK_THROWS_AS(series(gain<double>{2.0}, saturation<double>{180.0, 0.0}).input_limits(), std::invalid_argument);
 }
+}  // namespace blocks_static_blocks_test

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+namespace control_pid_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -177,3 +179,4 @@ TEST_CASE("back-calculation picks a positive tracking time for gains of mixed si
     CHECK(std::isfinite(u));
     CHECK(std::isfinite(st.integral));
 }
+}  // namespace control_pid_test

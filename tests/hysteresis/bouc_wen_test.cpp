@@ -13,6 +13,8 @@
 #include <fstream>
 #include <limits>
 
+namespace hysteresis_bouc_wen_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -173,3 +175,4 @@ TEST_CASE("Bouc-Wen models validate their parameters", "[hysteresis][bouc_wen][e
     v(3) = std::numeric_limits<double>::quiet_NaN();
     CHECK_THROWS_WITH(response_of(bouc_wen_hysteresis<double>{}, v), Catch::Contains("v(3) = nan"));
 }
+}  // namespace hysteresis_bouc_wen_test

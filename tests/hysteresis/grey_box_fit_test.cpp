@@ -13,6 +13,8 @@
 #include <random>
 #include <type_traits>
 
+namespace hysteresis_grey_box_fit_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 TEST_CASE("LM recovers the piezo Bouc-Wen element from its own output", "[hysteresis][grey_box]") {
@@ -209,3 +211,4 @@ TEST_CASE("LM property: never converged on a non-finite value, converged means a
     CHECK(converged > 50);  // most walls lie beyond the minimum
     CHECK(stopped > 5);     // and some short of it
 }
+}  // namespace hysteresis_grey_box_fit_test

@@ -48,6 +48,8 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
+namespace hysteresis_hammerstein_plant_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -159,3 +161,4 @@ TEST_CASE("a Hammerstein loop checks its element and its linear part once, at bu
     CHECK_THROWS_WITH(closed_loop(r, c, drive, hammerstein(crossed, table1())),
                       "hysteresis_cascade: lower = 10, expected a lower limit <= upper = 0");
 }
+}  // namespace hysteresis_hammerstein_plant_test

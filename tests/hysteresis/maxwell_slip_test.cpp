@@ -8,6 +8,8 @@
 #include <limits>
 #include <random>
 
+namespace hysteresis_maxwell_slip_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 TEST_CASE("one elasto-slide element follows the hand-computed force sequence", "[hysteresis][maxwell]") {
@@ -101,3 +103,4 @@ TEST_CASE("Maxwell-slip fit rejects a bad threshold_span and an output with no h
     CHECK(fit.linear_stiffness == Approx(1.0).epsilon(1e-9));
     CHECK(fit.to_prandtl_ishlinskii().thresholds.allFinite());
 }
+}  // namespace hysteresis_maxwell_slip_test

@@ -11,6 +11,8 @@
 #include <limits>
 #include <random>
 
+namespace hysteresis_prandtl_ishlinskii_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -307,3 +309,4 @@ TEST_CASE("PI fit rejects a bad threshold_span and an output with no hysteresis"
     CHECK_THROWS_AS(fit_prandtl_ishlinskii<4>(v, Eigen::VectorXd::Constant(400, 2.0)), std::domain_error);
     CHECK_THROWS_WITH(fit_prandtl_ishlinskii<4>(v, Eigen::VectorXd(-v)), Catch::Contains("no hysteresis to fit"));
 }
+}  // namespace hysteresis_prandtl_ishlinskii_test

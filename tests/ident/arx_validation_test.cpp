@@ -10,6 +10,8 @@
 #include <sloop/ident/n4sid.hpp>
 #include <sloop/ident/validation.hpp>
 
+namespace ident_arx_validation_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 using namespace ident_test;
 
@@ -81,3 +83,4 @@ TEST_CASE("residual tests accept the right model and reject wrong ones", "[ident
     scaled.B *= 1.1;
     CHECK_FALSE(analyze_residuals(scaled, truth.initial_state(), u, y).independent);
 }
+}  // namespace ident_arx_validation_test

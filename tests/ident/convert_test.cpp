@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <array>
 
+namespace ident_convert_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -140,3 +142,4 @@ TEST_CASE("observable coordinates put the paper's plant back in its Table 1 form
     CHECK(r.C(0) == Approx(1.0).epsilon(1e-12));
     CHECK(std::abs(r.C(1)) < 1e-12);
 }
+}  // namespace ident_convert_test

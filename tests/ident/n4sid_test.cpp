@@ -11,6 +11,8 @@
 
 #include <cmath>
 
+namespace ident_n4sid_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 using namespace ident_test;
 
@@ -162,3 +164,4 @@ TEST_CASE("bad data are rejected with a clear message", "[ident][errors]") {
     CHECK_THROWS_AS((n4sid<2, 2, 1>(Eigen::MatrixXd(u), Eigen::MatrixXd(y))), std::invalid_argument);
     CHECK_THROWS_AS(make_id_data(u, y, -1.0), std::invalid_argument);
 }
+}  // namespace ident_n4sid_test

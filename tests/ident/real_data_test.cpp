@@ -17,6 +17,8 @@
 #include <filesystem>
 #include <limits>
 
+namespace ident_real_data_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -127,3 +129,4 @@ TEST_CASE("P-885 piezo record: an unstable MOESP model is returned flagged, n4si
     CHECK(n4.fitted_samples == val.samples());
     CHECK(fit > 95.0);
 }
+}  // namespace ident_real_data_test

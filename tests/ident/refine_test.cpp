@@ -9,6 +9,8 @@
 #include <sloop/ident/n4sid.hpp>
 #include <sloop/ident/refine.hpp>
 
+namespace ident_refine_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 using namespace ident_test;
 
@@ -52,3 +54,4 @@ TEST_CASE("refine improves or keeps a subspace estimate on noisy data", "[ident]
     // with output-error noise the refined model is the ML estimate: its poles are within noise of the truth
     CHECK(max_pole_error<2>(r.model.A, truth.A) < 0.02);
 }
+}  // namespace ident_refine_test

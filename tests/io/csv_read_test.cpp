@@ -16,6 +16,8 @@
 #include <random>
 #include <sstream>
 
+namespace io_csv_read_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -253,3 +255,4 @@ TEST_CASE("the shipped data sets read as a plain split-and-strtod reader reads t
         CHECK(same);
     }
 }
+}  // namespace io_csv_read_test

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+namespace io_csv_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -60,3 +62,4 @@ TEST_CASE("a trace is written with one column per signal", "[io]") {
     CHECK(t.column("y")[5] == tr.output[5](0));
     std::remove(path.c_str());
 }
+}  // namespace io_csv_test

@@ -18,6 +18,8 @@
 #include <random>
 #include <sstream>
 
+namespace io_csv_write_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 namespace fs = std::filesystem;
 
@@ -211,3 +213,4 @@ TEST_CASE("a trace-shaped value is written one column per signal component", "[i
     CHECK(t.column("u") == std::vector<double>{9, 10});
     fs::remove_all(folder);
 }
+}  // namespace io_csv_write_test

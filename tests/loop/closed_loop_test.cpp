@@ -7,6 +7,8 @@
 #include <cmath>
 #include <vector>
 
+namespace loop_closed_loop_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -153,3 +155,4 @@ TEST_CASE("the contract of the core runs on the paper's loop", "[loop][contract]
         CHECK(v(0) <= 180.0);
     }
 }
+}  // namespace loop_closed_loop_test

@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+namespace loop_loop_property_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -389,3 +391,4 @@ TEST_CASE("a reference's own validate() is called when it has one", "[loop][erro
     const auto loop = closed_loop(ramp{}, pid<double>{.kp = 1.0}, pl);
     check_cost(ise(loop, horizon<double>{.dt = 1e-3, .duration = 1.0}));
 }
+}  // namespace loop_loop_property_test

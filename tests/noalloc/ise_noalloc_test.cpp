@@ -6,6 +6,8 @@
 
 #include "alloc_counter.hpp"
 
+namespace noalloc_ise_noalloc_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -73,3 +75,4 @@ TEST_CASE("run with an observer allocates nothing", "[noalloc]") {
     CHECK(peak <= 180.0);
     CHECK(peak > 0.0);
 }
+}  // namespace noalloc_ise_noalloc_test

@@ -15,6 +15,8 @@
 #include <cmath>
 #include <random>
 
+namespace optim_dual_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 using d2 = dual<double, 2>;
 
@@ -156,3 +158,4 @@ TEST_CASE("value_and_gradient uses dual numbers; central differences agree on ra
         CHECK((g - exact).cwiseAbs().maxCoeff() < 1e-14 * (1.0 + exact.cwiseAbs().maxCoeff()));
     }
 }
+}  // namespace optim_dual_test

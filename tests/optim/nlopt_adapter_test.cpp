@@ -11,6 +11,8 @@
 
 #include <vector>
 
+namespace optim_nlopt_adapter_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -83,3 +85,4 @@ TEST_CASE("NLopt behind the Optimizer concept reaches the known minima", "[optim
                                               << " evaluations");
     }
 }
+}  // namespace optim_nlopt_adapter_test

@@ -11,6 +11,8 @@
 #include <random>
 #include <sstream>
 
+namespace optim_optimizers_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -208,3 +210,4 @@ TEST_CASE("bad input is refused with a sentence", "[optim]") {
     const auto fd = bfgs{.gradient = gradient_source::finite_differences}.minimize(plain, vector<double, 2>(1.0, 1.0));
     CHECK(fd.x.norm() < 1e-6);
 }
+}  // namespace optim_optimizers_test

@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+namespace reference_references_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -311,3 +313,4 @@ TEST_CASE("sine with phase and offset", "[reference]") {
     CHECK(s.value(0.1) == Approx(1.0 + 2.0 * std::cos(std::numbers::pi)));
     CHECK(s.value(-0.1) == 0.0);
 }
+}  // namespace reference_references_test

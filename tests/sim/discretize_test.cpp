@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 
+namespace sim_discretize_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -100,3 +102,4 @@ TEST_CASE("discretization rejects bad sample times and singular Tustin", "[error
     q.A << 200.0;  // pole at s = 2/dt for dt = 0.01
     CHECK_THROWS_WITH(tustin(q, 0.01), Catch::Contains("singular"));
 }
+}  // namespace sim_discretize_test

@@ -26,6 +26,8 @@
 #include <random>
 #include <vector>
 
+namespace sim_expm_mpfr_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -354,3 +356,4 @@ TEST_CASE("zoh against MPFR over random plants and sample times", "[zoh][mpfr][r
         sweep_zoh<6>(f, 5, ++seed);
     }
 }
+}  // namespace sim_expm_mpfr_test

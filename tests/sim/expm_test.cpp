@@ -9,6 +9,8 @@
 #include <limits>
 #include <random>
 
+namespace sim_expm_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 using sloop_test::max_rel_error;
 using sloop_test::mp_expm;
@@ -251,3 +253,4 @@ TEST_CASE("expm of a dynamic-size matrix (fixed maximum) agrees with the fixed-s
     CHECK(max_rel_error(ds, mp_expm(to_mp(s))) < 1e-13);
     CHECK_THROWS_AS(expm(dyn(2, 3)), std::invalid_argument);
 }
+}  // namespace sim_expm_test

@@ -7,6 +7,8 @@
 #include <sloop/loop/linear_sampled_loop.hpp>
 #include <sloop/reference/references.hpp>
 
+namespace static_analysis_concepts_test {  // the names of this file stay its own in a unity build
+
 namespace {
 using namespace sloop;
 using plant = state_space<double, 2, 1, 1>;
@@ -27,3 +29,4 @@ static_assert(linear_loop_size<lin> == 4, "plant states + integrator + derivativ
 static_assert(sampled_loop_model<2, 1>::size == 6, "plant, integral, filter, previous input, held drive output");
 static_assert(polynomial<4>::capacity == 4, "capacity is the maximum degree");
 }  // namespace
+}  // namespace static_analysis_concepts_test

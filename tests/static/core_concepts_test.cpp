@@ -1,6 +1,8 @@
 // Positive and negative checks of every core concept, one block at a time.
 #include <sloop/sloop.hpp>
 
+namespace static_core_concepts_test {  // the names of this file stay its own in a unity build
+
 namespace {
 using namespace sloop;
 
@@ -83,3 +85,4 @@ static_assert(std::is_same_v<loop_t::scalar_type, double>);
 static_assert(loop_t::measured == 1 && loop_t::commands == 1 && loop_t::actuated == 1);
 static_assert(!ClosedLoop<piezo_t>);
 }  // namespace
+}  // namespace static_core_concepts_test

@@ -6,6 +6,8 @@
 #include <sloop/hysteresis/hammerstein_plant.hpp>
 #include <sloop/sim/stepper.hpp>
 
+namespace static_hysteresis_concepts_test {  // the names of this file stay its own in a unity build
+
 namespace {
 using namespace sloop;
 
@@ -58,3 +60,4 @@ struct scalar_residuals {  // one number, not one residual per sample
 static_assert(GreyBoxResiduals<good_residuals, 2>);
 static_assert(!GreyBoxResiduals<scalar_residuals, 2>);
 }  // namespace
+}  // namespace static_hysteresis_concepts_test

@@ -10,6 +10,8 @@
 #include <sloop/optim/test_problems.hpp>
 #include <sloop/reference/references.hpp>
 
+namespace static_optim_concepts_test {  // the names of this file stay its own in a unity build
+
 namespace {
 using namespace sloop;
 
@@ -74,3 +76,4 @@ static_assert(Controller<pid<d3>>);
 constexpr d3 c = d3::variable(2.0, 1) * 3.0 + 1.0;
 static_assert(c.value() == 7.0 && c.derivative(1) == 3.0 && c.derivative(0) == 0.0, "dual arithmetic is constexpr");
 }  // namespace
+}  // namespace static_optim_concepts_test

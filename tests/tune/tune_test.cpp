@@ -18,6 +18,8 @@
 #include <limits>
 #include <random>
 
+namespace tune_tune_test {  // the names of this file stay its own in a unity build
+
 using namespace sloop;
 
 namespace {
@@ -215,3 +217,4 @@ TEST_CASE("gains are searched in a scaled space", "[tune][scaling]") {
     CHECK_THROWS_WITH(gain_map<3>(Eigen::Vector3d(0, 3, 1), Eigen::Vector3d(1, 2, 3), gain_scaling::affine),
                       Catch::Contains("tune: lower[1] = 3, expected a bound <= upper[1] = 2"));
 }
+}  // namespace tune_tune_test
