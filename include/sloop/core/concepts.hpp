@@ -6,6 +6,7 @@
 #include <sloop/core/types.hpp>
 
 #include <concepts>
+#include <type_traits>
 
 namespace sloop {
 
@@ -29,6 +30,17 @@ concept HasSignalSizes = requires {
 
 template <class B>
 using scalar_t = typename B::scalar_type;
+
+// A block on scalar K: the block itself when it is already on K (no copy),
+// else its cast<K>() (a loop runs on dual numbers for exact gradients).
+template <class K, class T>
+decltype(auto) cast_scalar(const T& block) {
+    if constexpr (std::is_same_v<scalar_t<T>, K>) {
+        return (block);
+    } else {
+        return block.template cast<K>();
+    }
+}
 
 template <class B>
 using input_t = vector<scalar_t<B>, B::inputs>;

@@ -10,6 +10,7 @@
 // factorisations are plain loops (sim/expm.hpp's small LU) rather than
 // Eigen's PartialPivLU, and make_modal<N> only copies the active block in.
 
+#include <sloop/core/balance.hpp>
 #include <sloop/loop/linear_loop.hpp>
 #include <sloop/sim/expm.hpp>
 

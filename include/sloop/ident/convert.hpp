@@ -5,6 +5,7 @@
 // output, the coordinates x = [y, y', ...] in which the paper's Table 1 is written.
 
 #include <sloop/blocks/state_space.hpp>
+#include <sloop/core/balance.hpp>
 #include <sloop/sim/discretize.hpp>
 #include <sloop/sim/expm.hpp>
 

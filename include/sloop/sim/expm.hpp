@@ -11,6 +11,7 @@
 // scaling and modes that decayed to e^-100 and below are both accurate to
 // the digits the problem allows (tests/sim/expm_mpfr_test.cpp).
 
+#include <sloop/core/balance.hpp>
 #include <sloop/core/types.hpp>
 
 #include <Eigen/LU>
@@ -30,9 +31,8 @@ namespace detail {
 // The algorithm below is written once over the matrix type M: a fixed-size
 // matrix<double, N, N> (each size its own instantiation, fully unrolled) or a
 // dynamic-size matrix with a fixed maximum (one instantiation for every size
-// up to the maximum, no heap). Both run the same operations in the same order.
-template <class M>
-using column_of = Eigen::Matrix<typename M::Scalar, M::RowsAtCompileTime, 1, Eigen::ColMajor, M::MaxRowsAtCompileTime, 1>;
+// up to the maximum, no heap). Both run the same operations in the same order
+// (column_of<M>, M's column type, is in core/balance.hpp).
 
 // An uninitialised n x n matrix of type M (for a fixed size, n is its size).
 template <class M>
@@ -109,53 +109,6 @@ void small_lu_solve(const Mat& lu, const Piv& piv, X& x) {
             for (Eigen::Index i = 0; i < j; ++i) y(i) -= l(i, j) * y(j);
         }
     }
-}
-
-// Parlett-Reinsch balancing by powers of two: returns d with
-// diag(d)^-1 M diag(d) better scaled; exact in floating point.
-template <class M>
-column_of<M> balance_matrix(M& m) {
-    using S = typename M::Scalar;
-    using std::abs;
-    const Eigen::Index n = m.rows();
-    column_of<M> d = column_of<M>::Ones(n);
-    constexpr S radix = S(2);
-    bool converged = false;
-    for (int sweep = 0; sweep < 64 && !converged; ++sweep) {
-        converged = true;
-        for (Eigen::Index i = 0; i < n; ++i) {
-            S c = S(0), r = S(0);
-            for (Eigen::Index j = 0; j < n; ++j) {
-                if (j == i) continue;
-                c += abs(m(j, i));
-                r += abs(m(i, j));
-            }
-            if (c == S(0) || r == S(0)) continue;
-            const S before = c + r;
-            S f = S(1);
-            while (c < r / radix) {
-                f *= radix;
-                c *= radix * radix;
-            }
-            while (c >= r * radix) {
-                f /= radix;
-                c /= radix * radix;
-            }
-            // c is now the column norm times f^2: (c + r) / f is the new sum.
-            if ((c + r) / f < S(0.95) * before) {
-                converged = false;
-                d(i) *= f;
-                m.col(i) *= f;
-                m.row(i) /= f;
-            }
-        }
-    }
-    return d;
-}
-
-template <class S, int N>
-vector<S, N> balance_in_place(matrix<S, N, N>& m) {
-    return balance_matrix(m);
 }
 
 template <class M>

@@ -11,16 +11,6 @@
 
 namespace sloop {
 
-// Converts a value to scalar K only when it is not already K.
-template <class K, class T>
-decltype(auto) cast_scalar(const T& block) {
-    if constexpr (std::is_same_v<scalar_t<T>, K>) {
-        return (block);
-    } else {
-        return block.template cast<K>();
-    }
-}
-
 template <class K, int Nx, int Nu, int Ny>
 struct zoh_stepper {
     using scalar_type = K;
