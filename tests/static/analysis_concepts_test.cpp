@@ -17,9 +17,11 @@ using sat = closed_loop_t<step<double>, pid<double>, series_block<gain<double>, 
 using tri = closed_loop_t<triangle<double>, pid<double>, gain<double>, plant>;
 
 static_assert(LinearPidLoop<lin>, "a state_space plant, a gain and a pid form a linear loop");
-static_assert(LinearPidLoop<sat>, "the loop structure is linear-PID even with a saturating drive ...");
+static_assert(PidLoopAroundLinearPlant<sat>, "the loop structure is a PID around a linear plant with a saturating drive ...");
+static_assert(!LinearPidLoop<sat>, "... but it is not a linear loop ...");
 static_assert(!LinearStaticBlock<series_block<gain<double>, saturation<double>>>,
-              "... but the saturating drive is not a linear block, so linear_closed_loop rejects it");
+              "... because the saturating drive is not a linear block, so linear_closed_loop rejects it");
+
 static_assert(LinearStaticBlock<gain<double>>, "a gain is a linear drive");
 static_assert(PiecewiseConstantReference<step<double>> && PiecewiseConstantReference<pwm<double>>,
               "exact_ise accepts steps and pwm");

@@ -7,6 +7,7 @@
 // squares.
 
 #include <sloop/core/dual.hpp>
+#include <sloop/optim/concepts.hpp>
 #include <sloop/optim/levenberg_marquardt.hpp>
 #include <sloop/optim/result.hpp>
 
@@ -43,8 +44,7 @@ template <int P, class R>
 }
 
 template <int P, class R, class Policy>
-    requires GreyBoxResiduals<R, P> && requires(const Policy& p, const sum_of_squares<P, R>& f,
-                                                 const vector<double, P>& x) { p.minimize(f, x); }
+    requires GreyBoxResiduals<R, P> && UnboundedOptimizerFor<Policy, sum_of_squares<P, R>, P>
 [[nodiscard]] optimization_result<P> fit_grey_box(const R& residuals, const vector<double, P>& x0, const Policy& policy) {
     const sum_of_squares<P, R> f{&residuals};
     return policy.minimize(f, x0);

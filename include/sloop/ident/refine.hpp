@@ -10,6 +10,7 @@
 #include <sloop/ident/fit.hpp>
 #include <sloop/ident/subspace.hpp>
 #include <sloop/optim/bfgs.hpp>
+#include <sloop/optim/concepts.hpp>
 
 #include <limits>
 #include <stdexcept>
@@ -65,12 +66,15 @@ struct simulation_error {
 }  // namespace detail
 
 // Refines (model, x0) on the data u (N x Nu), y (N x Ny); the optimizer is any
-// policy with minimize(f, x0) (bfgs with automatic gradients by default).
-template <int Nx, int Nu, int Ny, class DU, class DY, class Optimizer = bfgs>
+// policy with minimize(f, x0) (bfgs with automatic gradients by default),
+// checked against this objective by the compiler.
+template <int Nx, int Nu, int Ny, class DU, class DY, class Policy = bfgs>
+    requires UnboundedOptimizerFor<Policy, detail::simulation_error<Nx, Nu, Ny>,
+                                   detail::simulation_error<Nx, Nu, Ny>::parameters>
 [[nodiscard]] refine_result<Nx, Nu, Ny> refine(const discrete_state_space<double, Nx, Nu, Ny>& start,
                                                const std::type_identity_t<vector<double, Nx>>& x0,
                                                const Eigen::MatrixBase<DU>& u,
-                                               const Eigen::MatrixBase<DY>& y, const Optimizer& optimizer = {}) {
+                                               const Eigen::MatrixBase<DY>& y, const Policy& optimizer = {}) {
     detail::check_io(u, y, 2, "refine");
     if (u.cols() != Nu || y.cols() != Ny)
         throw std::invalid_argument("refine: the data channels do not match the model's inputs and outputs");
@@ -107,9 +111,11 @@ template <int Nx, int Nu, int Ny, class DU, class DY, class Optimizer = bfgs>
 }
 
 // Refines a subspace result in place of its model and initial state.
-template <int Nx, int Nu, int Ny, class DU, class DY, class Optimizer = bfgs>
+template <int Nx, int Nu, int Ny, class DU, class DY, class Policy = bfgs>
+    requires UnboundedOptimizerFor<Policy, detail::simulation_error<Nx, Nu, Ny>,
+                                   detail::simulation_error<Nx, Nu, Ny>::parameters>
 [[nodiscard]] refine_result<Nx, Nu, Ny> refine(const subspace_result<Nx, Nu, Ny>& start, const Eigen::MatrixBase<DU>& u,
-                                               const Eigen::MatrixBase<DY>& y, const Optimizer& optimizer = {}) {
+                                               const Eigen::MatrixBase<DY>& y, const Policy& optimizer = {}) {
     return refine(start.model, start.x0, u, y, optimizer);
 }
 

@@ -53,9 +53,16 @@ struct linear_loop_model {
     bool filter_is_derivative = false;
 };
 
+// A pid<double> around a linear plant, whatever the drive: the structure
+// that small_signal_loop (loop/small_signal.hpp) turns into a linear loop.
 template <class L>
-concept LinearPidLoop = ClosedLoop<L> && LinearPlant<typename L::plant_type> &&
-                        std::is_same_v<typename L::controller_type, pid<double>>;
+concept PidLoopAroundLinearPlant = ClosedLoop<L> && LinearPlant<typename L::plant_type> &&
+                                   std::is_same_v<typename L::controller_type, pid<double>>;
+
+// An all-linear PID loop (a linear drive too): what linear_closed_loop and
+// the exact analysis take as it is.
+template <class L>
+concept LinearPidLoop = PidLoopAroundLinearPlant<L> && LinearStaticBlock<typename L::drive_type>;
 
 template <class L>
 inline constexpr int linear_loop_size = L::plant_type::states + 2;
@@ -70,8 +77,8 @@ void check_linear_loop() {
                   "plant has no exact closed-loop state-space model");
     static_assert(LinearStaticBlock<typename L::drive_type>,
                   "linear loop analysis needs a linear drive (a gain or identity with linear_map()); a "
-                  "saturation is not linear -- analyse the loop with its gain alone (small-signal) by "
-                  "passing closed_loop(r, c, gain<double>{T}, plant) explicitly");
+                  "saturation is not linear -- analyse the loop's small-signal model instead, "
+                  "small_signal_loop(loop) of sloop/loop/small_signal.hpp");
     static_assert(std::is_same_v<typename L::controller_type, pid<double>>,
                   "linear loop analysis is implemented for a pid<double> controller");
     static_assert(std::is_same_v<scalar_t<typename L::plant_type>, double>,

@@ -183,14 +183,15 @@ auto tune_impl(const L& loop, const Cost& cost, const Policy& policy, const vect
 // which gives a gradient policy exact gradients). feasible(loop) -> bool is
 // checked first on the double loop (a stability test).
 template <ClosedLoop L, class Cost, class Policy, class Constraint = no_constraint>
-    requires TunablePid<typename L::controller_type> && (!std::is_same_v<Cost, horizon<double>>)
+    requires TunablePid<typename L::controller_type> && Optimizer<Policy, detail::probe_objective, 3> &&
+             (!std::is_same_v<Cost, horizon<double>>)
 [[nodiscard]] auto tune(const L& loop, const Cost& cost, const Policy& policy, const vector<double, 3>& lower,
                         const vector<double, 3>& upper, tune_options opt = {}, Constraint feasible = {}) {
     return detail::tune_impl<true>(loop, cost, policy, lower, upper, opt, feasible);
 }
 
 template <ClosedLoop L, class Cost, class Policy, class Constraint = no_constraint>
-    requires TunablePid<typename L::controller_type>
+    requires TunablePid<typename L::controller_type> && Optimizer<Policy, detail::probe_objective, 3>
 [[nodiscard]] auto tune(const L& loop, const value_only_cost<Cost>& cost, const Policy& policy,
                         const vector<double, 3>& lower, const vector<double, 3>& upper, tune_options opt = {},
                         Constraint feasible = {}) {
@@ -213,7 +214,7 @@ struct both_constraints {
 // sense (sampled_stability): a saturating drive would otherwise let an
 // unstable loop limit-cycle at a finite cost.
 template <ClosedLoop L, class Policy, class Constraint = no_constraint>
-    requires TunablePid<typename L::controller_type>
+    requires TunablePid<typename L::controller_type> && Optimizer<Policy, detail::probe_objective, 3>
 [[nodiscard]] auto tune(const L& loop, const horizon<double>& h, const Policy& policy, const vector<double, 3>& lower,
                         const vector<double, 3>& upper, tune_options opt = {}, Constraint feasible = {}) {
     h.validate();
