@@ -94,6 +94,22 @@ std::vector<double> continuous_step_response(const Loop& loop, double amplitude,
     return y;
 }
 
+// The same at the given times (any spacing), each from t = 0+ by the exact
+// matrix exponential of the closed loop over that time.
+template <class Loop>
+std::vector<double> continuous_step_response_at(const Loop& loop, double amplitude, const std::vector<double>& times) {
+    const auto m = linear_closed_loop(loop);
+    constexpr int N = std::remove_cvref_t<decltype(m)>::max_states;
+    const state_space<double, N, 1, 1> ss{m.A, m.B, m.cy, matrix<double, 1, 1>::Constant(m.dy)};
+    const vector<double, N> x0 = m.jump * amplitude;
+    std::vector<double> y;
+    for (const double t : times) {
+        const auto d = zoh(ss, t);
+        y.push_back((m.cy * (d.A * x0 + d.B * amplitude))(0) + m.dy * amplitude);
+    }
+    return y;
+}
+
 // The options, checked before anything is computed: a bad value, an
 // unknown flag or a stray argument is exit code 2 with one line.
 int parse_options(int argc, char** argv, options& opt) {
@@ -321,6 +337,24 @@ int run(const options& opt, paper::interruption& watch) {
         }
         save_csv(out, "step_responses.csv", {"t_s", "nominal_m", "paper_m", "sloop_a_m", "sloop_b_m"},
                  {t, yn, yo, ya, yb});
+        // The error on log axes, over a horizon that shows the slowest pole of
+        // each loop: the nominal gains' is near -0.3 rad/s, so the continuous
+        // loops run to 20 s (exact at log-spaced times); the sampled loop's
+        // slowest mode decays in about 2 ms and is simulated over 200 ms.
+        std::vector<double> tl, el[3];
+        const pid<double> cs[3] = {paper::controller(paper::nominal, 0.0), paper::controller(paper::optimized, 0.0),
+                                   ta.controller};
+        for (int k = 0; k <= 240; ++k) tl.push_back(dt_s * std::pow(10.0, k / 24.0));  // 2 us .. 20 s
+        for (int i = 0; i < 3; ++i) el[i] = continuous_step_response_at(
+                                        closed_loop(step_ref, cs[i], gain<double>{T}, paper::plant()), 1.5e-6, tl);
+        save_csv(out, "step_errors_continuous.csv", {"t_s", "nominal_m", "paper_m", "sloop_a_m"},
+                 {tl, el[0], el[1], el[2]});
+        const auto trl = simulate(closed_loop(step_ref, tuned_b, paper::drive(), paper::plant()),
+                                  horizon<double>{.dt = dt_b, .duration = 0.2});
+        std::vector<double> tb, ybl;
+        for (std::size_t j = 1; j < trl.size(); j = std::max(j + 1, static_cast<std::size_t>(j * 1.05)))
+            tb.push_back(trl.time[j]), ybl.push_back(trl.output[j](0));
+        save_csv(out, "step_errors_sampled.csv", {"t_s", "sloop_b_m"}, {tb, ybl});
     }
 
     // ---------------------------------------------------------------- 5

@@ -210,6 +210,14 @@ public:
     [[nodiscard]] int missing_figures() const { return missing_figures_; }
 
 private:
+    // The evaluations and time of a tuned row; the paper's rows were not
+    // searched here, so they show "-" rather than a count of 0.
+    template <class Row>
+    static std::string search_cells(const Row& r) {
+        if (r.evaluations <= 0) return "- | -";
+        return fmt("%ld | %.1f", r.evaluations, 1e3 * r.seconds);
+    }
+
     void write_tuning(std::ostream& f) const {
         f << "## 4. Tuning\n\n### Scenario A: the paper's continuous loop\n\n"
           << fmt("Ideal PID, exact ISE of the 100 Hz, 1.5 um PWM over %.0f ms (piecewise-constant reference, "
@@ -218,8 +226,9 @@ private:
           << "| gains | kp | ki | kd | ISE, PWM 20 ms [m^2 s] | ISE, step, infinite [m^2 s] | slowest pole [rad/s] | evaluations | time [ms] |\n"
           << "|---|---|---|---|---|---|---|---|---|\n";
         for (const auto& r : rows_a_)
-            f << fmt("| %s | %.5g | %.5g | %.5g | %.4e | %.4e | %.4g | %ld | %.1f |\n", r.name.c_str(), r.kp, r.ki, r.kd,
-                     r.cost, r.second, r.third, r.evaluations, 1e3 * r.seconds);
+            f << fmt("| %s | %.5g | %.5g | %.5g | %.4e | %.4e | %.4g | ", r.name.c_str(), r.kp, r.ki, r.kd, r.cost,
+                     r.second, r.third)
+              << search_cells(r) << " |\n";
         if (rows_a_.size() >= 3) {
             const bool paper_worse = rows_a_[1].cost > rows_a_[0].cost;
             f << fmt("\nsloop's gains lower the exact ISE to %.3g of the paper-optimized gains'. ", rows_a_[2].cost / rows_a_[1].cost)
@@ -239,8 +248,9 @@ private:
           << "| gains | kp | ki | kd | ISE [m^2 s] | drive on a rail [%] | spectral radius | evaluations | time [ms] |\n"
           << "|---|---|---|---|---|---|---|---|---|\n";
         for (const auto& r : rows_b_)
-            f << fmt("| %s | %.5g | %.5g | %.5g | %.4e | %.1f | %.4g | %ld | %.1f |\n", r.name.c_str(), r.kp, r.ki,
-                     r.kd, r.cost, r.second, r.third, r.evaluations, 1e3 * r.seconds);
+            f << fmt("| %s | %.5g | %.5g | %.5g | %.4e | %.1f | %.4g | ", r.name.c_str(), r.kp, r.ki, r.kd, r.cost,
+                     r.second, r.third)
+              << search_cells(r) << " |\n";
         f << "\nWith the paper's gains the sampled loop is unstable (spectral radius above 1) and only the drive's "
              "limits keep it bounded: it chatters between 0 and 180 V. The tuned gains are stable and track; "
              "their ISE is the honest figure for the real actuator.\n\n"

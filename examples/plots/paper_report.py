@@ -38,7 +38,10 @@ def measured_vs_model(x, measured_m, model_m, xlabel, model_label, title, legend
     ax.set_xlabel(xlabel)
     ax.set_ylabel("displacement [µm]")
     ax.set_title(title)
-    ax.legend(loc=legend_at, fontsize=9)
+    if legend_at == "below":  # under the axes, where no data can be
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2, fontsize=9, frameon=False)
+    else:
+        ax.legend(loc=legend_at, fontsize=9)
     ax.grid(alpha=0.3)
     save(fig, path)
 
@@ -61,9 +64,9 @@ def experiment(folder):
 
     n = len(t) // 3  # Fig. 8 skips the first period's start-up
     measured_vs_model(t, d["measured_m"], d["model_m"], "time [ms]", "identified linear model",
-                      "Fig. 7: measured and model displacement", "upper right", folder / "fig07_model_vs_measured.png")
+                      "Fig. 7: measured and model displacement", "below", folder / "fig07_model_vs_measured.png")
     measured_vs_model(d["voltage_V"][n:], d["measured_m"][n:], d["model_m"][n:], "input voltage [V]", "linear model",
-                      "Fig. 8: voltage against displacement", "upper left", folder / "fig08_hysteresis.png",
+                      "Fig. 8: displacement against voltage", "upper left", folder / "fig08_hysteresis.png",
                       size=(6, 5))
 
 
@@ -98,15 +101,22 @@ def step_responses(folder):
     ax.axhline(1.5, color="black", lw=0.8, label="reference 1.5 µm")
     for key, label, ls in curves:
         ax.plot(1e3 * t, 1e6 * d[key], lw=1.0, ls=ls, label=label)
-        err = np.abs(1.5e-6 - d[key])[1:]
-        ax2.loglog(t[1:], np.maximum(err, 1e-18), lw=1.0, ls=ls, label=label)
+    # The error over a longer horizon, in the same units as the left panel:
+    # the continuous loops to 20 s (the nominal gains' slowest pole is near
+    # -0.3 rad/s), the sampled loop over 200 ms.
+    lc = read(folder / "step_errors_continuous.csv")
+    ls_ = read(folder / "step_errors_sampled.csv")
+    for key, label, ls in curves:
+        src = ls_ if key == "sloop_b_m" else lc
+        err = np.abs(1.5e-6 - src[key])
+        ax2.loglog(1e3 * src["t_s"], np.maximum(1e6 * err, 1e-12), lw=1.0, ls=ls, label=label)
     ax.set_xlabel("time [ms]")
     ax.set_ylabel("displacement [µm]")
     ax.set_title("Fig. 11: step responses")
     ax.grid(alpha=0.3)
-    ax2.set_xlabel("time [s]")
-    ax2.set_ylabel("|X* - X| [m]")
-    ax2.set_title("the same, as the error on log axes")
+    ax2.set_xlabel("time [ms]")
+    ax2.set_ylabel("|X* - X| [µm]")
+    ax2.set_title("the error on log axes, to 20 s")
     ax2.grid(alpha=0.3, which="both")
     handles, labels = ax.get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=9, frameon=False, bbox_to_anchor=(0.5, -0.12))

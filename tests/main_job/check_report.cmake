@@ -54,7 +54,7 @@ if(leftovers)
   message(FATAL_ERROR "temporary folders left beside --out: ${leftovers}")
 endif()
 foreach(f report.md experiment.csv stability_continuous.csv stability_100khz.csv stability_1mhz.csv
-          step_responses.csv pwm_controlled.csv pwm_uncontrolled.csv duty_pwm_controlled.csv
+          step_responses.csv step_errors_continuous.csv step_errors_sampled.csv pwm_controlled.csv pwm_uncontrolled.csv duty_pwm_controlled.csv
           duty_pwm_uncontrolled.csv compensation.csv)
   if(NOT EXISTS ${OUT}/${f})
     message(FATAL_ERROR "the main job did not write ${f}")

@@ -6,6 +6,7 @@
 // sizes (each instantiation costs seconds of compile time), instead of one
 // per size.
 
+#include <sloop/core/balance.hpp>
 #include <sloop/core/types.hpp>
 #include <sloop/sim/expm.hpp>
 
@@ -28,61 +29,103 @@ inline constexpr int shared_eigen_capacity = 16;
 using shared_eigen_matrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, shared_eigen_capacity, shared_eigen_capacity>;
 
-// Power-of-two balancing of a shared matrix (Parlett-Reinsch, as
-// sim/expm.hpp's balance_in_place does for fixed sizes): exact, so the
-// eigenvalues are untouched and the small ones of a stiff matrix keep their
-// digits. Returns the scaling d: m becomes diag(d)^-1 m diag(d). Not a
-// template: compiled once.
+// Power-of-two balancing of a shared matrix (core/balance.hpp): exact, so
+// the eigenvalues are untouched and the small ones of a stiff matrix keep
+// their digits. Returns the scaling d: m becomes diag(d)^-1 m diag(d). Not
+// a template: compiled once.
 inline Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, shared_eigen_capacity, 1> balance_shared(
     shared_eigen_matrix& m) {
-    const auto n = m.rows();
-    Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, shared_eigen_capacity, 1> d =
-        Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, shared_eigen_capacity, 1>::Ones(n);
-    bool converged = false;
-    for (int sweep = 0; sweep < 64 && !converged; ++sweep) {
-        converged = true;
-        for (Eigen::Index i = 0; i < n; ++i) {
-            double c = 0.0, r = 0.0;
-            for (Eigen::Index j = 0; j < n; ++j) {
-                if (j == i) continue;
-                c += std::abs(m(j, i));
-                r += std::abs(m(i, j));
-            }
-            if (c == 0.0 || r == 0.0) continue;
-            const double before = c + r;
-            double f = 1.0;
-            while (c < r / 2.0) {
-                f *= 2.0;
-                c *= 4.0;
-            }
-            while (c >= r * 2.0) {
-                f /= 2.0;
-                c /= 4.0;
-            }
-            // c is the column sum times f^2 now: (c + r) / f is the new row + column sum
-            if ((c + r) / f < 0.95 * before) {
-                converged = false;
-                d(i) *= f;
-                m.col(i) *= f;
-                m.row(i) /= f;
-            }
+    return balance_matrix(m);
+}
+
+// Reduces a to upper Hessenberg form by Householder reflections from both
+// sides, one column at a time (a similarity: the eigenvalues are kept).
+// Below the subdiagonal a is left zero.
+inline void hessenberg_in_place(shared_eigen_matrix& a) {
+    const Eigen::Index n = a.rows();
+    std::array<double, shared_eigen_capacity> v{};
+    for (Eigen::Index k = 0; k + 2 < n; ++k) {
+        // the reflection that maps a(k+1:n, k) onto a multiple of e1
+        double amax = 0.0;
+        for (Eigen::Index i = k + 1; i < n; ++i) amax = std::max(amax, std::abs(a(i, k)));
+        if (amax == 0.0) continue;
+        double tail2 = 0.0;  // below the subdiagonal
+        for (Eigen::Index i = k + 1; i < n; ++i) {
+            v[static_cast<std::size_t>(i)] = a(i, k) / amax;
+            if (i > k + 1) tail2 += v[static_cast<std::size_t>(i)] * v[static_cast<std::size_t>(i)];
         }
+        if (tail2 == 0.0) continue;  // already Hessenberg in this column
+        const double x0 = v[static_cast<std::size_t>(k + 1)];
+        const double norm2 = tail2 + x0 * x0;
+        const double alpha = x0 >= 0.0 ? -std::sqrt(norm2) : std::sqrt(norm2);
+        v[static_cast<std::size_t>(k + 1)] = x0 - alpha;  // no cancellation: opposite signs
+        const double vv = tail2 + v[static_cast<std::size_t>(k + 1)] * v[static_cast<std::size_t>(k + 1)];
+        const double beta = 2.0 / vv;  // H = I - beta v v^T
+        // from the left: rows k+1..n-1, columns k..n-1
+        for (Eigen::Index j = k; j < n; ++j) {
+            double d = 0.0;
+            for (Eigen::Index i = k + 1; i < n; ++i) d += v[static_cast<std::size_t>(i)] * a(i, j);
+            d *= beta;
+            for (Eigen::Index i = k + 1; i < n; ++i) a(i, j) -= d * v[static_cast<std::size_t>(i)];
+        }
+        // from the right: every row, columns k+1..n-1
+        for (Eigen::Index i = 0; i < n; ++i) {
+            double d = 0.0;
+            for (Eigen::Index j = k + 1; j < n; ++j) d += a(i, j) * v[static_cast<std::size_t>(j)];
+            d *= beta;
+            for (Eigen::Index j = k + 1; j < n; ++j) a(i, j) -= d * v[static_cast<std::size_t>(j)];
+        }
+        // the column is alpha e1 up to rounding: store it exactly so
+        a(k + 1, k) = alpha * amax;
+        for (Eigen::Index i = k + 2; i < n; ++i) a(i, k) = 0.0;
     }
-    return d;
 }
 
 // Eigenvalues of a (balanced here) into out[0..n). Instantiated once per
 // translation unit whatever the loop sizes, and only in one that calls it
 // (the defaulted template parameter: an inline non-template would build
 // Eigen's solver in every file that includes this header).
+//
+// The steps are those of Eigen's EigenSolver without eigenvectors (scale by
+// the largest entry, Hessenberg form, Eigen's Francis QR to the real Schur
+// form, the eigenvalues of its 1x1 and 2x2 blocks), but the Hessenberg
+// reduction is the plain unblocked Householder loop below: Eigen's blocked
+// one and the orthogonal factor it builds, which a values-only solve never
+// reads, were half of what a program calling this took to compile.
 template <class = void>
 void shared_eigenvalues(shared_eigen_matrix a, std::complex<double>* out, const char* who) {
     if (!a.allFinite()) throw std::domain_error(std::string(who) + ": the matrix has a non-finite entry");
-    if (a.rows() == 0) return;
+    const Eigen::Index n = a.rows();
+    if (n == 0) return;
     (void)balance_shared(a);
-    const Eigen::EigenSolver<shared_eigen_matrix> es(a, false);
-    if (es.info() != Eigen::Success) throw std::runtime_error(std::string(who) + ": eigenvalues did not converge");
-    for (Eigen::Index i = 0; i < a.rows(); ++i) out[i] = es.eigenvalues()(i);
+    const double scale = a.cwiseAbs().maxCoeff();
+    if (scale < std::numeric_limits<double>::min()) {  // the zero matrix
+        for (Eigen::Index i = 0; i < n; ++i) out[i] = 0.0;
+        return;
+    }
+    a /= scale;
+    hessenberg_in_place(a);
+    Eigen::RealSchur<shared_eigen_matrix> rs(n);
+    rs.computeFromHessenberg(a, a, false);
+    if (rs.info() != Eigen::Success) throw std::runtime_error(std::string(who) + ": eigenvalues did not converge");
+    const shared_eigen_matrix& t = rs.matrixT();
+    for (Eigen::Index i = 0; i < n;) {
+        if (i == n - 1 || t(i + 1, i) == 0.0) {
+            out[i] = scale * t(i, i);
+            ++i;
+            continue;
+        }
+        // a standardized 2x2 block [a b; c d]: (a + d) / 2 +- sqrt(p^2 + b c)
+        // with p = (a - d) / 2, formed scaled so that nothing overflows
+        const double p = 0.5 * (t(i, i) - t(i + 1, i + 1));
+        const double m = std::max({std::abs(p), std::abs(t(i + 1, i)), std::abs(t(i, i + 1))});
+        const double pm = p / m, cm = t(i + 1, i) / m, bm = t(i, i + 1) / m;
+        const double z = m * std::sqrt(std::abs(pm * pm + cm * bm));
+        const double re = t(i + 1, i + 1) + p;
+        out[i] = std::complex<double>(scale * re, scale * z);
+        out[i + 1] = std::complex<double>(scale * re, -scale * z);
+        i += 2;
+    }
 }
 
 // Eigenvalues of the leading n x n block of a, balanced first.
