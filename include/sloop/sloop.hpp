@@ -30,6 +30,12 @@
 #include <sloop/analysis/stable_interval.hpp>
 #include <sloop/analysis/sampled_stable.hpp>
 #include <sloop/analysis/stability_map.hpp>
+#include <sloop/cost/step_info.hpp>
+#include <sloop/loop/small_signal.hpp>
+#include <sloop/frequency/response.hpp>
+#include <sloop/frequency/margins.hpp>
+#include <sloop/frequency/bode.hpp>
+#include <sloop/frequency/bode_csv.hpp>
 #include <sloop/optim/result.hpp>
 #include <sloop/optim/bounds.hpp>
 #include <sloop/optim/concepts.hpp>
