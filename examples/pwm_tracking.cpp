@@ -6,6 +6,12 @@
 
 #include "common/paper_system.hpp"
 
+#include <sloop/cost/ise.hpp>
+#include <sloop/io/trace_csv.hpp>
+#include <sloop/loop/closed_loop.hpp>
+#include <sloop/loop/simulate.hpp>
+#include <sloop/sim/horizon.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>

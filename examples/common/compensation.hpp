@@ -3,7 +3,10 @@
 // front of the Table 1 dynamics, and the Prandtl-Ishlinskii model fitted to
 // a quasi-static sweep of it, whose exact inverse is the feed-forward.
 
-#include <sloop/sloop.hpp>
+#include <sloop/hysteresis/bouc_wen.hpp>
+#include <sloop/hysteresis/fit_operators.hpp>
+#include <sloop/hysteresis/prandtl_ishlinskii.hpp>
+#include <sloop/sim/response.hpp>
 
 #include <cmath>
 #include <numbers>

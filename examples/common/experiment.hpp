@@ -4,7 +4,12 @@
 // plant through a Prandtl-Ishlinskii hysteresis, and the displacement is
 // sampled with the noise of a capacitive sensor.
 
+#include "model_summary.hpp"
 #include "paper_system.hpp"
+
+#include <sloop/hysteresis/prandtl_ishlinskii.hpp>
+#include <sloop/ident/convert.hpp>
+#include <sloop/sim/discretize.hpp>
 
 #include <random>
 
@@ -50,13 +55,6 @@ inline experiment_record triangle_experiment(double dt = 1e-6, int periods = 3, 
     return rec;
 }
 
-// A continuous second-order model in the coordinates of Table 1
-// (x = [X, dX/dt]), with the figures the paper's table implies.
-struct model_summary {
-    std::complex<double> p1, p2;  // slow pole first
-    double zero = 0, dc_gain = 0;
-    sloop::state_space<double, 2, 1, 1> form;
-};
 
 inline model_summary describe(const sloop::state_space<double, 2, 1, 1>& c) {
     const auto f = sloop::observable_coordinates(c);

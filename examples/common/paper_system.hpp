@@ -5,7 +5,11 @@
 
 #include "progress.hpp"
 
-#include <sloop/sloop.hpp>
+#include <sloop/blocks/state_space.hpp>
+#include <sloop/blocks/static_blocks.hpp>
+#include <sloop/control/pid.hpp>
+#include <sloop/core/concepts.hpp>
+#include <sloop/reference/references.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -82,7 +86,10 @@ inline child_status plot(const std::string& script, const std::string& folder) {
         std::printf("(plot skipped: %s not found)\n", path.c_str());
         return {};
     }
-    const child_status st = run_program({"python3", path, folder});
+    // Debian's interpreter, where matplotlib comes from python3-matplotlib,
+    // before whatever python3 comes first in PATH (a pyenv one may lack it)
+    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const child_status st = run_program({python, path, folder});
     if (!st.started)
         std::printf("(plot skipped: python3 %s)\n", st.describe().c_str());
     else if (st.signal)

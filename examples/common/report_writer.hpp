@@ -3,9 +3,14 @@
 // and a paragraph on what the numbers mean, filled in from the run; written
 // last, once the figures are drawn, and checked like every other write.
 
-#include "experiment.hpp"
+#include "model_summary.hpp"
+#include "progress.hpp"
+
+#include <sloop/analysis/stable_interval.hpp>
+#include <sloop/io/atomic_file.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <cstdarg>
 #include <cstdio>
@@ -82,6 +87,15 @@ struct compensation_row {
     double rms, ise_value;
 };
 
+// Stage 7: a gain set's margins (small-signal), peaks, bandwidth, and the
+// step metrics of the loop as it runs.
+struct frequency_row {
+    std::string name, loop;
+    double gain_margin = 0, phase_margin = 0, delay_margin = 0;
+    bool has_gain_margin = false, has_phase_margin = false;
+    double ms = 0, mt = 0, bandwidth = 0, overshoot = 0, settling_time = 0;
+};
+
 class report_writer {
 public:
     explicit report_writer(std::filesystem::path folder) : folder_(std::move(folder)) {}
@@ -113,7 +127,7 @@ public:
                  100 * std::abs(id.dc_gain / paper.dc_gain - 1));
         s += "![Fig. 6: the experiment](fig06_experiment.png)\n\n";
         s += "![Fig. 7: measured and model displacement](fig07_model_vs_measured.png)\n\n";
-        s += "![Fig. 8: voltage against displacement](fig08_hysteresis.png)\n\n";
+        s += "![Fig. 8: displacement against voltage](fig08_hysteresis.png)\n\n";
     }
 
     void stability(const stability_row& r) {
@@ -152,6 +166,7 @@ public:
         tf_b_ = tf_b;
     }
     void tracking(const tracking_row& r) { rows_t_.push_back(r); }
+    void frequency(const frequency_row& r) { rows_f_.push_back(r); }
     void compensation(double fit, std::vector<compensation_row> rows) {
         fit_pi_ = fit;
         rows_c_ = std::move(rows);
@@ -191,7 +206,8 @@ public:
                              : std::string("\nOn this reference the feed-forward does not help: the inverse model's "
                                            "error outweighs the hysteresis it removes.\n\n"));
         }
-        f << "![Hysteresis compensation](fig_compensation.png)\n";
+        f << "![Hysteresis compensation](fig_compensation.png)\n\n";
+        write_frequency(f);
         int figures = 0;
         missing_figures_ = 0;
         const std::string body = resolve_figures(f.str(), figures, missing_figures_);
@@ -257,6 +273,35 @@ private:
           << "![Fig. 11: step responses](fig11_step_responses.png)\n\n";
     }
 
+    // "-" for a margin that does not exist (no crossover to measure it at).
+    static std::string margin_cell(bool has, double v, const char* format) {
+        return has && std::isfinite(v) ? fmt(format, v) : std::string("-");
+    }
+
+    void write_frequency(std::ostream& f) const {
+        f << "## 7. Margins, sensitivity and step metrics\n\n"
+          << "What a control engineer checks before trusting gains: the gain margin (ratio) and phase margin "
+             "(MATLAB's `margin`: the crossover nearest to instability), the delay margin, the peaks of the "
+             "sensitivity |S| (Ms) and of |T| (Mt), the closed-loop bandwidth (-3 dB of T), and the overshoot "
+             "and 2 % settling time of a 1.5 um step (MATLAB's `stepinfo`). Margins and peaks are those of the "
+             "small-signal loop (the 0..180 V drive replaced by its gain); the step metrics of a sampled loop "
+             "come from the loop as it runs, drive limits included, over 50 ms (`docs/frequency.md`). \"-\" is "
+             "a margin without a crossover to measure it at.\n\n"
+          << "| gains | loop | GM | PM [deg] | delay margin [us] | Ms | Mt | bandwidth [rad/s] | overshoot [%] | "
+             "settling [ms] |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        for (const auto& r : rows_f_)
+            f << fmt("| %s | %s | ", r.name.c_str(), r.loop.c_str()) << margin_cell(r.has_gain_margin, r.gain_margin, "%.3g")
+              << " | " << margin_cell(r.has_phase_margin, r.phase_margin, "%.1f") << " | "
+              << margin_cell(r.has_phase_margin, 1e6 * r.delay_margin, "%.3g")
+              << fmt(" | %.3g | %.3g | ", r.ms, r.mt)
+              << (std::isfinite(r.bandwidth) ? fmt("%.3g", r.bandwidth) : std::string("-")) << fmt(" | %.1f | ", r.overshoot)
+              << (std::isfinite(r.settling_time) ? fmt("%.3g", 1e3 * r.settling_time) : std::string("not settled"))
+              << " |\n";
+        f << "\nThe ISE alone rewards fragile gains: read the tuned rows' Ms and phase margin beside their cost.\n\n"
+          << "![Bode plot of the tuned loop](fig_bode.png)\n\n"
+          << "![Nyquist plot of the tuned loop](fig_nyquist.png)\n";
+    }
+
     void write_tracking(std::ostream& f) const {
         f << "## 5. Tracking\n\nThe scenario B loop with its tuned gains on the paper's references, beside the "
              "actuator driven open loop (reference times T, no feedback).\n\n"
@@ -301,6 +346,7 @@ private:
     std::vector<tuning_row> rows_a_, rows_b_;
     std::vector<tracking_row> rows_t_;
     std::vector<compensation_row> rows_c_;
+    std::vector<frequency_row> rows_f_;
     double horizon_a_ = 0, dt_b_ = 0, tf_b_ = 0, fit_pi_ = 0;
     bool any_sampled_stable_ = false;
     int missing_figures_ = 0;

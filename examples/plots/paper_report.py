@@ -140,6 +140,67 @@ def compensation(folder):
     save(fig, folder / "fig_compensation.png")
 
 
+def crossings(x, y, level):
+    """x where y crosses level, by linear interpolation between samples."""
+    out = []
+    for i in range(1, len(y)):
+        a, b = y[i - 1] - level, y[i] - level
+        if a == 0.0 or a * b < 0.0:
+            out.append(x[i - 1] + (x[i] - x[i - 1]) * (a / (a - b) if a != b else 0.0))
+    return out
+
+
+FREQUENCY_LOOPS = [("continuous", "continuous", "-"), ("100khz", "sampled, 100 kHz", "--"), ("1mhz", "sampled, 1 MHz", ":")]
+
+
+def bode_nyquist(folder):
+    """Bode and Nyquist plots of the tuned scenario-B loop, margins marked."""
+    if not (folder / "bode_continuous.csv").exists():
+        return
+    fig, (am, ap) = plt.subplots(2, 1, figsize=(8, 6.4), sharex=True, constrained_layout=True)
+    for tag, label, ls in FREQUENCY_LOOPS:
+        d = read(folder / f"bode_{tag}.csv")
+        w, mag, ph = d["w_rad_s"], d["magnitude_db"], d["phase_deg"]
+        line, = am.semilogx(w, mag, ls=ls, lw=1.1, label=label)
+        ap.semilogx(w, ph, ls=ls, lw=1.1, color=line.get_color())
+        # phase margin at each gain crossover, gain margin at each -180 deg crossing
+        for wc in crossings(w, mag, 0.0):
+            pc = np.interp(wc, w, ph)
+            ap.plot([wc, wc], [-180.0, pc], color=line.get_color(), lw=2.0)
+        for k in range(-3, 2):
+            for wp in crossings(w, ph, -180.0 + 360.0 * k):
+                mp = np.interp(wp, w, mag)
+                am.plot([wp, wp], [mp, 0.0], color=line.get_color(), lw=2.0)
+    am.axhline(0.0, color="black", lw=0.7)
+    ap.axhline(-180.0, color="black", lw=0.7)
+    am.set_ylabel("|L| [dB]")
+    ap.set_ylabel("arg L [deg]")
+    ap.set_xlabel("frequency [rad/s]")
+    am.set_title("Bode plot of the tuned loop L = C T P (bars: gain and phase margins)")
+    am.legend(fontsize=9)
+    am.grid(alpha=0.3, which="both")
+    ap.grid(alpha=0.3, which="both")
+    save(fig, folder / "fig_bode.png")
+
+    fig, ax = plt.subplots(figsize=(6.4, 6.0), constrained_layout=True)
+    for tag, label, ls in FREQUENCY_LOOPS:
+        d = read(folder / f"nyquist_{tag}.csv")
+        line, = ax.plot(d["re"], d["im"], ls=ls, lw=1.1, label=label)
+        ax.plot(d["re"], -d["im"], ls=ls, lw=0.6, color=line.get_color(), alpha=0.5)
+    ax.plot([-1.0], [0.0], "k+", ms=12, label="-1")
+    circle = np.linspace(0.0, 2.0 * np.pi, 200)
+    ax.plot(np.cos(circle), np.sin(circle), color="gray", lw=0.6, ls=":", label="|L| = 1")
+    ax.set_xlim(-3.0, 3.0)
+    ax.set_ylim(-3.0, 3.0)
+    ax.set_aspect("equal")
+    ax.set_xlabel("Re L")
+    ax.set_ylabel("Im L")
+    ax.set_title("Nyquist plot of the tuned loop, near -1")
+    ax.legend(fontsize=9, loc="upper left")
+    ax.grid(alpha=0.3)
+    save(fig, folder / "fig_nyquist.png")
+
+
 def main(folder):
     folder = pathlib.Path(folder)
     experiment(folder)
@@ -147,6 +208,7 @@ def main(folder):
     step_responses(folder)
     pwm_tracking.main(folder, label="controlled (scenario B gains)")
     compensation(folder)
+    bode_nyquist(folder)
     print(f"figures written to {folder}")
 
 

@@ -54,7 +54,8 @@ if(leftovers)
   message(FATAL_ERROR "temporary folders left beside --out: ${leftovers}")
 endif()
 foreach(f report.md experiment.csv stability_continuous.csv stability_100khz.csv stability_1mhz.csv
-          step_responses.csv step_errors_continuous.csv step_errors_sampled.csv pwm_controlled.csv pwm_uncontrolled.csv duty_pwm_controlled.csv
+          step_responses.csv step_errors_continuous.csv step_errors_sampled.csv bode_continuous.csv bode_100khz.csv
+          bode_1mhz.csv nyquist_continuous.csv nyquist_100khz.csv nyquist_1mhz.csv pwm_controlled.csv pwm_uncontrolled.csv duty_pwm_controlled.csv
           duty_pwm_uncontrolled.csv compensation.csv)
   if(NOT EXISTS ${OUT}/${f})
     message(FATAL_ERROR "the main job did not write ${f}")
@@ -62,7 +63,7 @@ foreach(f report.md experiment.csv stability_continuous.csv stability_100khz.csv
 endforeach()
 file(READ ${OUT}/report.md report)
 foreach(needle "## 1. Experiment and 2. identification" "## 3. Stability" "## 4. Tuning" "## 5. Tracking"
-               "## 6. Hysteresis compensation" "| Table 1 (paper) | -344.3 |" "verdict: stable"
+               "## 6. Hysteresis compensation" "## 7. Margins, sensitivity and step metrics" "| Table 1 (paper) | -344.3 |" "verdict: stable"
                "Neither of Table 2's gain sets survives sampling")
   string(FIND "${report}" "${needle}" at)
   if(at EQUAL -1)
