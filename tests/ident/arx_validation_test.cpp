@@ -42,6 +42,27 @@ TEST_CASE("ARX recovers the difference equation", "[ident][arx]") {
     CHECK(noisy.noise_variance == Approx(0.01).epsilon(0.1));
 }
 
+TEST_CASE("ARX near the ends of the double range: the same model, or a named error", "[ident][arx]") {
+    // y scaled by s and u by r: a is unchanged and b scales by s / r, exactly
+    // the unscaled fit's (the fuzzer found data near 1.8e308 returning NaN)
+    const Eigen::VectorXd u = white(800, 1, 54);
+    const Eigen::VectorXd y = arx_data(u, white(800, 1, 55, 0.05));
+    const auto base = arx<2, 2, 1>(u, y);
+    // (the equation error's variance, in y's units squared, must stay in range: y up to ~1e150)
+    for (const auto& [s, r] : {std::pair{1e150, 1.0}, std::pair{1e-300, 1e-300}, std::pair{1e100, 1e-200}}) {
+        const Eigen::VectorXd ys = y * s, us = u * r;
+        const auto m = arx<2, 2, 1>(us, ys);
+        INFO("y scaled by " << s << ", u by " << r);
+        CHECK((m.a - base.a).cwiseAbs().maxCoeff() <= 1e-12);
+        CHECK(((m.b * (r / s)) - base.b).cwiseAbs().maxCoeff() <= 1e-12);
+    }
+    // b, or the variance, beyond the double range: an error that names arx, not inf or NaN
+    CHECK_THROWS_WITH((arx<2, 2, 1>(Eigen::VectorXd(u * 1e-300), Eigen::VectorXd(y * 1e100))),
+                      Catch::Contains("arx: the least-squares solution or its equation error is not finite"));
+    CHECK_THROWS_WITH((arx<2, 2, 1>(u, Eigen::VectorXd(y * 1e300))),
+                      Catch::Contains("arx: the least-squares solution or its equation error is not finite"));
+}
+
 TEST_CASE("ARX state-space form reproduces the difference equation", "[ident][arx]") {
     arx_model<2, 3, 0> m;  // Nk = 0: a direct feedthrough b1
     m.a << -1.2, 0.5;

@@ -10,6 +10,7 @@
 #include <Eigen/QR>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace sloop {
@@ -52,13 +53,20 @@ template <int Na, int Nb, int Nk = 1, class DU, class DY>
     detail::check_io(u, y, start + 2 * p, "arx");
     if (u.cols() != 1 || y.cols() != 1) throw std::invalid_argument("arx: one input and one output column are needed");
     const Eigen::Index rows = y.rows() - start;
+    // Each signal scaled by a power of two near its largest entry (exact):
+    // data near the top of the double range would overflow the QR's norms
+    // and return inf or NaN coefficients (found by the fuzzer).
+    const auto pow2_scale = [](double maxabs) {
+        return maxabs > 0.0 && std::isfinite(maxabs) ? std::ldexp(1.0, std::ilogb(maxabs)) : 1.0;
+    };
+    const double su = pow2_scale(u.cwiseAbs().maxCoeff()), sy = pow2_scale(y.cwiseAbs().maxCoeff());
     Eigen::MatrixXd phi(rows, p);
     Eigen::VectorXd rhs(rows);
     for (Eigen::Index r = 0; r < rows; ++r) {
         const Eigen::Index k = r + start;
-        for (int i = 0; i < Na; ++i) phi(r, i) = -y(k - 1 - i, 0);
-        for (int i = 0; i < Nb; ++i) phi(r, Na + i) = u(k - Nk - i, 0);
-        rhs(r) = y(k, 0);
+        for (int i = 0; i < Na; ++i) phi(r, i) = -y(k - 1 - i, 0) / sy;
+        for (int i = 0; i < Nb; ++i) phi(r, Na + i) = u(k - Nk - i, 0) / su;
+        rhs(r) = y(k, 0) / sy;
     }
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(phi);
     if (qr.rank() < p)
@@ -66,8 +74,11 @@ template <int Na, int Nb, int Nk = 1, class DU, class DY>
     const Eigen::VectorXd theta = qr.solve(rhs);
     arx_model<Na, Nb, Nk> m;
     m.a = theta.head(Na);
-    m.b = theta.tail(Nb);
-    m.noise_variance = (rhs - phi * theta).squaredNorm() / static_cast<double>(rows);
+    m.b = theta.tail(Nb) * (sy / su);  // y = -a y_lag + b u in the data's own units
+    m.noise_variance = (rhs - phi * theta).squaredNorm() / static_cast<double>(rows) * sy * sy;
+    if (!m.a.allFinite() || !m.b.allFinite() || !std::isfinite(m.noise_variance))
+        throw std::domain_error("arx: the least-squares solution or its equation error is not finite in double "
+                                "(the data span more than the double range allows)");
     m.dt = dt;
     return m;
 }
