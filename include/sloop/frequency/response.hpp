@@ -210,9 +210,11 @@ public:
         detail::require_sample_time("frequency_response", "dt", dt);
     }
 
-    // Used by the free functions so that their errors carry their own name.
+    // Used by the free functions, which check dt under their own name first;
+    // what is checked here (the loop's blocks) names the block.
     template <FrequencyLoop L>
-    frequency_response(const L& loop, double dt, std::string_view who) : controller_(loop.controller), dt_(dt) {
+    frequency_response(const L& loop, double dt, [[maybe_unused]] std::string_view who)
+        : controller_(loop.controller), dt_(dt) {
         static_assert(L::plant_type::states == Nx, "frequency_response<Nx>: Nx must be the plant's state count");
         static_assert(L::plant_type::outputs == 1, "frequency_response: the plant must have one output");
         loop.validate();
