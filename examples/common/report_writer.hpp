@@ -87,6 +87,11 @@ struct compensation_row {
     double rms, ise_value;
 };
 
+// Stage 7: scenario B tuned under a limit on Ms (+inf: stage 4's gains).
+struct robust_row {
+    double limit, kp, ki, kd, cost, ms, phase_margin, overshoot, settling_time;
+};
+
 // Stage 7: a gain set's margins (small-signal), peaks, bandwidth, and the
 // step metrics of the loop as it runs.
 struct frequency_row {
@@ -167,6 +172,7 @@ public:
     }
     void tracking(const tracking_row& r) { rows_t_.push_back(r); }
     void frequency(const frequency_row& r) { rows_f_.push_back(r); }
+    void robust(const robust_row& r) { rows_r_.push_back(r); }
     void compensation(double fit, std::vector<compensation_row> rows) {
         fit_pi_ = fit;
         rows_c_ = std::move(rows);
@@ -297,9 +303,22 @@ private:
               << (std::isfinite(r.bandwidth) ? fmt("%.3g", r.bandwidth) : std::string("-")) << fmt(" | %.1f | ", r.overshoot)
               << (std::isfinite(r.settling_time) ? fmt("%.3g", 1e3 * r.settling_time) : std::string("not settled"))
               << " |\n";
-        f << "\nThe ISE alone rewards fragile gains: read the tuned rows' Ms and phase margin beside their cost.\n\n"
-          << "![Bode plot of the tuned loop](fig_bode.png)\n\n"
-          << "![Nyquist plot of the tuned loop](fig_nyquist.png)\n";
+        f << "\n![Bode plot of the tuned loop](fig_bode.png)\n\n"
+          << "![Nyquist plot of the tuned loop](fig_nyquist.png)\n\n"
+          << "### Robust tuning: the ISE against Ms\n\n"
+          << "The ISE alone rewards fragile gains. Scenario B tuned again (Nelder-Mead, same start and bounds) "
+             "under `max_sensitivity{.ms = limit, .dt}`, a stable sampled loop whose peak of |S| is at most the "
+             "limit, checked afresh on each result; the last row is stage 4's gains (stability only). Garpinger, "
+             "Hagglund & Astrom (IFAC 2012) tune PID this way, a cost under a constraint on Ms.\n\n"
+          << "| Ms limit | kp | ki | kd | ISE [m^2 s] | Ms | PM [deg] | overshoot [%] | settling [ms] |\n"
+          << "|---|---|---|---|---|---|---|---|---|\n";
+        for (const auto& r : rows_r_)
+            f << (std::isfinite(r.limit) ? fmt("| %.1f ", r.limit) : std::string("| none "))
+              << fmt("| %.5g | %.5g | %.5g | %.4e | %.3g | %.1f | %.1f | ", r.kp, r.ki, r.kd, r.cost, r.ms,
+                     r.phase_margin, r.overshoot)
+              << (std::isfinite(r.settling_time) ? fmt("%.3g", 1e3 * r.settling_time) : std::string("not settled"))
+              << " |\n";
+        f << "\n![ISE against Ms](fig_ms_tradeoff.png)\n";
     }
 
     void write_tracking(std::ostream& f) const {
@@ -347,6 +366,7 @@ private:
     std::vector<tracking_row> rows_t_;
     std::vector<compensation_row> rows_c_;
     std::vector<frequency_row> rows_f_;
+    std::vector<robust_row> rows_r_;
     double horizon_a_ = 0, dt_b_ = 0, tf_b_ = 0, fit_pi_ = 0;
     bool any_sampled_stable_ = false;
     int missing_figures_ = 0;

@@ -6,11 +6,15 @@
 #include "stages.hpp"
 #include "step_response.hpp"
 
+#include <sloop/cost/ise.hpp>
 #include <sloop/cost/step_info.hpp>
 #include <sloop/frequency/bode.hpp>
 #include <sloop/frequency/margins.hpp>
 #include <sloop/loop/closed_loop.hpp>
 #include <sloop/loop/simulate.hpp>
+#include <sloop/optim/nelder_mead.hpp>
+#include <sloop/tune/robust.hpp>
+#include <sloop/tune/tune.hpp>
 
 #include <cmath>
 #include <limits>
@@ -104,6 +108,32 @@ void frequency(stage_context& c, const tuned_gains& g) {
         const double top = 3.141592653589793 / dt;
         const std::string tag = dt == 1e-5 ? "100khz" : "1mhz";
         save_tables(tag, bode(loop_b, 10.0, top, n, dt), nyquist(loop_b, 10.0, top, n, dt));
+    }
+    // The trade-off: scenario B tuned again under max_sensitivity for several
+    // limits on Ms (issue 11, item 5), from stage 4's start and bounds; the
+    // last row is stage 4's result (sampled stability only).
+    {
+        const auto loop_t = closed_loop(pwm_reference(), sampled_pid(2, 8, 5, g.tf_b), drive(), plant());
+        const horizon<double> h_b{.dt = c.dt_b, .duration = 0.02};
+        const vector<double, 3> lo(0, 0, 0), hi(20, 2e4, 1e-3);
+        std::vector<double> limits, ms, cost;
+        const auto row = [&](double limit, const pid<double>& k, double j) {
+            const auto tuned = loop_t.with_controller(k);
+            const auto tr = simulate(running(k), horizon<double>{.dt = c.dt_b, .duration = 0.05});
+            const auto si = step_info(tr);
+            const double ms_now = sensitivity_peaks(tuned, c.dt_b).ms;  // checked afresh, not taken from tune
+            rep.robust({limit, k.kp, k.ki, k.kd, j, ms_now, margins(tuned, c.dt_b).phase_margin, si.overshoot,
+                        si.settling_time});
+            limits.push_back(limit), ms.push_back(ms_now), cost.push_back(j);
+        };
+        for (const double limit : {1.2, 1.4, 1.6, 2.0}) {
+            const auto t = tune(loop_t, h_b, nelder_mead{}, lo, hi, {}, max_sensitivity{.ms = limit, .dt = c.dt_b});
+            row(limit, t.controller, t.cost);
+        }
+        row(std::numeric_limits<double>::infinity(), g.sampled, ise(loop_t.with_controller(g.sampled), h_b));
+        std::vector<double> shown_limits = limits;
+        for (double& l : shown_limits) l = std::isfinite(l) ? l : 0.0;  // 0: unconstrained
+        save_csv(out, "ms_tradeoff.csv", {"ms_limit", "ms", "ise_m2s"}, {shown_limits, ms, cost});
     }
     const auto m = margins(loop_b, c.dt_b);
     log.done("scenario B at the loop's rate: phase margin " + fmt("%.1f", m.phase_margin) + " deg, gain margin " +

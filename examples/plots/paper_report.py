@@ -201,6 +201,24 @@ def bode_nyquist(folder):
     save(fig, folder / "fig_nyquist.png")
 
 
+def ms_tradeoff(folder):
+    """Scenario B's ISE against its Ms, one point per limit on Ms."""
+    if not (folder / "ms_tradeoff.csv").exists():
+        return
+    d = read(folder / "ms_tradeoff.csv")
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    ax.plot(d["ms"], d["ise_m2s"], "o-", color="tab:blue")
+    for limit, ms, j in zip(d["ms_limit"], d["ms"], d["ise_m2s"]):
+        ax.annotate("no limit" if limit == 0 else f"Ms <= {limit:g}", (ms, j), textcoords="offset points",
+                    xytext=(6, 4), fontsize=8)
+    ax.set_xlabel("Ms = max |S| of the tuned loop (sampled)")
+    ax.set_ylabel("ISE of the 100 Hz PWM [m² s]")
+    ax.set_yscale("log")
+    ax.set_title("Scenario B: what robustness costs in ISE")
+    ax.grid(alpha=0.3, which="both")
+    save(fig, folder / "fig_ms_tradeoff.png")
+
+
 def main(folder):
     folder = pathlib.Path(folder)
     experiment(folder)
@@ -209,6 +227,7 @@ def main(folder):
     pwm_tracking.main(folder, label="controlled (scenario B gains)")
     compensation(folder)
     bode_nyquist(folder)
+    ms_tradeoff(folder)
     print(f"figures written to {folder}")
 
 

@@ -48,6 +48,7 @@
 #include <sloop/tune/gain_scaling.hpp>
 #include <sloop/tune/sampled_stability.hpp>
 #include <sloop/tune/tune.hpp>
+#include <sloop/tune/robust.hpp>
 #include <sloop/hysteresis/operator.hpp>
 #include <sloop/hysteresis/prandtl_ishlinskii.hpp>
 #include <sloop/hysteresis/maxwell_slip.hpp>

@@ -55,7 +55,7 @@ if(leftovers)
 endif()
 foreach(f report.md experiment.csv stability_continuous.csv stability_100khz.csv stability_1mhz.csv
           step_responses.csv step_errors_continuous.csv step_errors_sampled.csv bode_continuous.csv bode_100khz.csv
-          bode_1mhz.csv nyquist_continuous.csv nyquist_100khz.csv nyquist_1mhz.csv pwm_controlled.csv pwm_uncontrolled.csv duty_pwm_controlled.csv
+          bode_1mhz.csv nyquist_continuous.csv nyquist_100khz.csv nyquist_1mhz.csv ms_tradeoff.csv pwm_controlled.csv pwm_uncontrolled.csv duty_pwm_controlled.csv
           duty_pwm_uncontrolled.csv compensation.csv)
   if(NOT EXISTS ${OUT}/${f})
     message(FATAL_ERROR "the main job did not write ${f}")
