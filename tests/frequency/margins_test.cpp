@@ -8,6 +8,7 @@
 #include <sloop/loop/small_signal.hpp>
 
 #include "../analysis/paper_loop.hpp"
+#include "frequency_loops.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -22,24 +23,11 @@ namespace frequency_margins_test {  // the names of this file stay its own in a 
 using namespace sloop;
 using cd = std::complex<double>;
 
+using namespace frequency_test;
+
 namespace {
 
 constexpr double deg = 180.0 / std::numbers::pi;
-
-state_space<double, 3, 1, 1> triple_lag() {
-    state_space<double, 3, 1, 1> p;
-    p.A << -1, 0, 0, 1, -1, 0, 0, 1, -1;
-    p.B << 1, 0, 0;
-    p.C << 0, 0, 1;
-    return p;
-}
-
-pid<double> make(double kp, double ki = 0, double kd = 0, double tf = 0) { return sloop_test::make_pid(kp, ki, kd, tf); }
-
-template <class P>
-auto loop_of(const P& p, const pid<double>& c, double k = 1.0) {
-    return closed_loop(step<double>{1.0}, c, gain<double>{k}, p);
-}
 
 }  // namespace
 

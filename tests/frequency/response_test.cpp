@@ -11,6 +11,7 @@
 #include <sloop/reference/references.hpp>
 
 #include "../analysis/paper_loop.hpp"
+#include "frequency_loops.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -27,30 +28,7 @@ namespace frequency_response_test {  // the names of this file stay its own in a
 using namespace sloop;
 using cd = std::complex<double>;
 
-namespace {
-
-double rel(cd got, cd want) { return std::abs(got - want) / std::abs(want); }
-
-state_space<double, 1, 1, 1> first_order(double a, double b) {
-    state_space<double, 1, 1, 1> p;
-    p.A << -a;
-    p.B << b;
-    p.C << 1.0;
-    return p;
-}
-
-// 1/(s + 1)^3 as a chain of three first-order lags (lower bidiagonal A).
-state_space<double, 3, 1, 1> triple_lag() {
-    state_space<double, 3, 1, 1> p;
-    p.A << -1, 0, 0, 1, -1, 0, 0, 1, -1;
-    p.B << 1, 0, 0;
-    p.C << 0, 0, 1;
-    return p;
-}
-
-pid<double> make(double kp, double ki, double kd, double tf) { return sloop_test::make_pid(kp, ki, kd, tf); }
-
-}  // namespace
+using namespace frequency_test;
 
 TEST_CASE("plant_transfer matches the closed forms of first- and third-order lags", "[frequency]") {
     double worst = 0.0;
