@@ -146,6 +146,40 @@ function run_ident(ddir, reps)
   end
 end
 
+% margin() of the loops of benchmarks/frequency/bench_margins.cpp, timed
+% over reps calls each (median CPU time per call over 5 rounds).
+function run_margins(reps)
+  A = [0 1; -1.9512e7 -57018]; B = [0.00591; -333.55]; C = [1 0];
+  P = ss(A, B, C, 0); T = 6.173e6;
+  w = [1e3 5e3 2e4]; z = [0.05 0.02 0.1];
+  A6 = zeros(6); B6 = zeros(6, 1); C6 = zeros(1, 6);
+  for i = 1:3
+    r = 2 * i - 1;
+    A6(r, r + 1) = 1; A6(r + 1, r) = -w(i)^2; A6(r + 1, r + 1) = -2 * z(i) * w(i);
+    if i > 1
+      A6(r + 1, r - 2) = w(i)^2;
+    end
+  end
+  B6(2) = w(1)^2; C6(5) = 1;
+  dt = 1e-5; zz = tf('z', dt); tfl = 5e-5;
+  loops = {'paper_pi', T * (10.3147 + tf(6.0e3, [1 0])) * P;
+           'paper_tuned_100khz', T * (4.5599 + 2.0e4 * dt / (zz - 1)) * c2d(P, dt, 'zoh');
+           'resonant6', (0.3 + tf(150, [1 0])) * ss(A6, B6, C6, 0)};
+  for k = 1:rows(loops)
+    L = loops{k, 2};
+    c = zeros(1, 5);
+    for round = 1:5
+      t0 = cputime();
+      for rep = 1:reps
+        [gm, pm, wpc, wgc] = margin(L);
+      end
+      c(round) = (cputime() - t0) / reps;
+    end
+    printf('peer=octave case=margins loop=%s reps=%d cpu_s=%.9g gm=%.17g pm=%.17g wpc=%.17g wgc=%.17g\n', ...
+           loops{k, 1}, reps, median(c), gm, pm, wpc, wgc);
+  end
+end
+
 args = argv();
 switch args{1}
   case 'ise'
@@ -160,6 +194,8 @@ switch args{1}
     run_eval(cellfun(@str2double, args(2:end)));
   case 'ident'
     run_ident(args{2}, str2double(args{3}));
+  case 'margins'
+    run_margins(str2double(args{2}));
   otherwise
     error('octave_peers.m: unknown mode %s', args{1});
 end

@@ -13,7 +13,7 @@ answers are checked against each other with the tolerances stated below, and
 one markdown table is printed (and written with --markdown FILE).
 
 usage: /usr/bin/python3 benchmarks/peers/run_peers.py BUILD_DIR [--markdown OUT.md]
-       [--data DIR] [--parts ise,tune,ident] [--ise-reps N] [--tune-reps N] [--ident-reps N]
+       [--data DIR] [--parts ise,tune,ident,margins] [--ise-reps N] [--tune-reps N] [--ident-reps N]
 BUILD_DIR is a build of the `bench` preset (holds benchmarks/sloop_bench_*).
 The Octave side is octave_peers.m next to this file."""
 import argparse
@@ -456,12 +456,58 @@ def part_ident(build, data, reps, sections, verdicts, summary):
                              "Octave fit %", "issue 5 target"], body))
 
 
+MARGIN_TOL = 1e-8  # issue 11: margins agree with Octave's to 1e-8 relative
+MARGIN_GOAL = 100.0  # and are computed 100x faster
+
+
+def part_margins(build, reps, sections, verdicts, summary):
+    rows = gbench(build, "sloop_bench_margins", "margins_")
+    oc = octave("margins", reps)
+    by_loop = {d["loop"]: d for d in oc} if oc else {}
+    body = []
+    for key, label in (("paper_pi", "paper loop, PI, continuous"),
+                       ("paper_tuned_100khz", "paper loop, tuned scenario B, sampled at 100 kHz"),
+                       ("resonant6", "6 states: three resonances in series, PI")):
+        s = rows.get(f"BM_margins_{key}")
+        o = by_loop.get(key)
+        if s is None:
+            body.append([label, "SKIPPED: no sloop result", "", "", "", ""])
+            continue
+        if o is None:
+            body.append([label, fmt_time(s["cpu_s"]), SKIP_OCTAVE, "", "", ""])
+            continue
+        ocpu = float(o["cpu_s"])
+        # agreement of each margin Octave reports (inf / NaN: no crossover there)
+        worst, notes = 0.0, []
+        # the phase margin as Octave reports it: 180 + arg L in (0, 360], the
+        # smallest over the gain crossovers (sloop's own is MATLAB's, in (-180, 180])
+        for k, sk in (("gm", "gm"), ("pm", "pm_octave"), ("wpc", "wpc"), ("wgc", "wgc_octave")):
+            a, b = s[sk], float(o[k])
+            if math.isfinite(a) and math.isfinite(b) and not (k == "pm" and b == 180.0):
+                worst = max(worst, rel(a, b))
+            elif math.isfinite(a) != math.isfinite(b):
+                notes.append(f"{k}: sloop {a:.6g}, Octave {b:.6g}")
+        agree = worst <= MARGIN_TOL
+        ratio = ocpu / s["cpu_s"]
+        body.append([label, fmt_time(s["cpu_s"]), fmt_time(ocpu), fmt_ratio(ocpu, s["cpu_s"]),
+                     f"{worst:.1e}" + (" (" + "; ".join(notes) + ")" if notes else ""),
+                     f"speed {'met' if ratio >= MARGIN_GOAL else 'not met'}, answers {'met' if agree else 'NOT met'}"])
+        summary.append([f"d) margins, {label}", fmt_time(s["cpu_s"]), fmt_time(ocpu), fmt_ratio(ocpu, s["cpu_s"]),
+                        "n/a", "", f"worst relative difference {worst:.1e}"])
+        verdicts.append(f"d) {key}: margins {MARGIN_GOAL:.0f}x faster than Octave's: {'met' if ratio >= MARGIN_GOAL else 'NOT met'} "
+                        f"({ratio:.0f}x); agreement to {MARGIN_TOL:g}: {'met' if agree else 'NOT met'}")
+    sections.append("d) Stability margins (gain and phase margin, both crossovers), CPU time per call:\n\n"
+                    + table(["loop", "sloop", "Octave margin", "Octave / sloop", "worst rel. difference",
+                             "issue 11 target"], body))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("build", help="build directory of the bench preset (e.g. build/bench)")
     ap.add_argument("--markdown", help="also write the tables to this file")
     ap.add_argument("--data", default=os.path.join(ROOT, "data"))
-    ap.add_argument("--parts", default="ise,tune,ident")
+    ap.add_argument("--parts", default="ise,tune,ident,margins")
+    ap.add_argument("--margins-reps", type=int, default=20)
     ap.add_argument("--ise-reps", type=int, default=5)
     ap.add_argument("--tune-reps", type=int, default=3)
     ap.add_argument("--ident-reps", type=int, default=20)
@@ -475,6 +521,8 @@ def main():
         part_tune(build, a.tune_reps, sections, verdicts, summary)
     if "ident" in parts:
         part_ident(build, a.data, a.ident_reps, sections, verdicts, summary)
+    if "margins" in parts:
+        part_margins(build, a.margins_reps, sections, verdicts, summary)
     peers = []
     if OCTAVE:
         v = subprocess.run([OCTAVE, "--version"], capture_output=True, text=True).stdout.splitlines()[0].split()[-1]
