@@ -11,6 +11,8 @@
 
 #include <complex>
 
+#include "../analysis/paper_loop.hpp"
+
 namespace frequency_test {
 
 inline double rel(std::complex<double> got, std::complex<double> want) { return std::abs(got - want) / std::abs(want); }
@@ -33,13 +35,9 @@ inline sloop::state_space<double, 1, 1, 1> first_order(double a, double b) {
     return p;
 }
 
+// sloop_test::make_pid with the I, D and filter terms optional
 inline sloop::pid<double> make(double kp, double ki = 0, double kd = 0, double tf = 0) {
-    sloop::pid<double> c;
-    c.kp = kp;
-    c.ki = ki;
-    c.kd = kd;
-    c.tf = tf;
-    return c;
+    return sloop_test::make_pid(kp, ki, kd, tf);
 }
 
 template <class P>
