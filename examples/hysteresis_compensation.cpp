@@ -40,7 +40,7 @@ state_space<double, 2, 1, 1> table1() {
 
 prandtl_ishlinskii<double, 10> identify(const bouc_wen_hysteresis<double>& bw, double peak_voltage) {
     auto fitted = paper::identify_actuator(bw, peak_voltage);
-    std::printf("PI<10> fit of the actuator on a 0..%.0f V sweep: NRMSE fit %.2f %%\n", peak_voltage, fitted.fit_percent);
+    std::printf("PI<10> fit of the actuator on a 0..%.0f V sweep: NRMSE fit %.2f %%\n", peak_voltage, fitted.goodness_of_fit);
     return fitted.model;
 }
 
@@ -70,14 +70,14 @@ void write(const std::string& path, const outcome& a, const outcome& b, const ou
 
 int main(int argc, char** argv) {
     std::string prefix;
-    pid<double> c{.kp = 2.0, .ki = 8000.0, .kd = 0.0, .tf = 0.0};
+    pid<double> c{.kp = 2.0, .ki = 8000.0, .kd = 0.0, .filter_time = 0.0};
     for (int i = 1; i + 1 < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--csv") prefix = argv[i + 1];
         if (a == "--kp") c.kp = std::stod(argv[i + 1]);
         if (a == "--ki") c.ki = std::stod(argv[i + 1]);
         if (a == "--kd") c.kd = std::stod(argv[i + 1]);
-        if (a == "--tf") c.tf = std::stod(argv[i + 1]);
+        if (a == "--tf") c.filter_time = std::stod(argv[i + 1]);
     }
     const auto bw = paper::bouc_wen_actuator();
     prandtl_ishlinskii<double, 1> none;  // the identity: no compensation

@@ -74,9 +74,9 @@ void real_data(const std::string& dir, const std::string& rel, int nu) {
     const table t = read_csv(path);
     std::vector<std::string> in, out;
     for (std::size_t j = 0; j < t.names.size(); ++j) (static_cast<int>(j) < nu ? in : out).push_back(t.names[j]);
-    const id_data d = read_id_data(path, in, out);
+    const identification_data d = read_identification_data(path, in, out);
     auto report = [&](const char* what, const auto& model, const auto& x0) {
-        const Eigen::VectorXd f = fit_percent_per_output(d.y, simulate_output(model, x0, d.u));
+        const Eigen::VectorXd f = goodness_of_fit_per_output(d.y, simulate_output(model, x0, d.u));
         const residual_analysis r = analyze_residuals(model, x0, d.u, d.y);
         std::printf("  %-22s fit %s %%  residual white: %s, independent of input: %s\n", what,
                     [&] { std::string s; for (Eigen::Index j = 0; j < f.size(); ++j) s += std::to_string(f(j)).substr(0, 6) + " "; return s; }().c_str(),
@@ -126,24 +126,24 @@ int main(int argc, char** argv) {
     // 30 block rows span 30 us, about two time constants of the fast pole.
     const subspace_options opt{.block_rows = 30, .dt = dt};
     const auto lin = n4sid<2>(u, y_lin, opt);
-    print_discrete("n4sid, linear plant", lin.model, fit_percent(lin, u, y_lin));
+    print_discrete("n4sid, linear plant", lin.model, goodness_of_fit(lin, u, y_lin));
     subspace_options plain_opt = opt;
     plain_opt.weighting = subspace_weighting::none;
     const auto lin_plain = n4sid<2>(u, y_lin, plain_opt);
-    print_discrete("n4sid (none), linear plant", lin_plain.model, fit_percent(lin_plain, u, y_lin));
+    print_discrete("n4sid (none), linear plant", lin_plain.model, goodness_of_fit(lin_plain, u, y_lin));
     const auto lin_mo = moesp<2>(u, y_lin, opt);
-    print_discrete("moesp, linear plant", lin_mo.model, fit_percent(lin_mo, u, y_lin));
+    print_discrete("moesp, linear plant", lin_mo.model, goodness_of_fit(lin_mo, u, y_lin));
     const auto lin_rf = refine(lin_mo, u, y_lin);
-    print_discrete("moesp + refine, linear", lin_rf.model, fit_percent(lin_rf.model, lin_rf.x0, u, y_lin));
+    print_discrete("moesp + refine, linear", lin_rf.model, goodness_of_fit(lin_rf.model, lin_rf.x0, u, y_lin));
 
     const auto id = n4sid<2>(u, y, opt);
-    print_discrete("n4sid, with hysteresis", id.model, fit_percent(id, u, y));
+    print_discrete("n4sid, with hysteresis", id.model, goodness_of_fit(id, u, y));
     std::printf("%-28s   n4sid kept the %s weighting (linear plant: %s)\n", "",
                 std::string(to_string(id.weighting)).c_str(), std::string(to_string(lin.weighting)).c_str());
     const auto mo = moesp<2>(u, y, opt);
-    print_discrete("moesp, with hysteresis", mo.model, fit_percent(mo, u, y));
+    print_discrete("moesp, with hysteresis", mo.model, goodness_of_fit(mo, u, y));
     const auto rf = refine(mo, u, y);
-    print_discrete("moesp + refine, hysteresis", rf.model, fit_percent(rf.model, rf.x0, u, y));
+    print_discrete("moesp + refine, hysteresis", rf.model, goodness_of_fit(rf.model, rf.x0, u, y));
     std::printf("\nrefine: mean squared scaled error %.4g -> %.4g in %ld evaluations\n", rf.cost_before,
                 rf.cost_after, rf.evaluations);
     const residual_analysis ra = analyze_residuals(rf.model, rf.x0, u, y);

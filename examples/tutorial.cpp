@@ -57,7 +57,7 @@ int main(int argc, char** argv) try {
         return 2;
     }
     const double dt = 0.005;  // the record's 200 Hz
-    id_data all = read_id_data(file, {"voltage_V"}, {"sensor"}, dt);
+    identification_data all = read_identification_data(file, {"voltage_V"}, {"sensor"}, dt);
     std::printf("loaded %lld samples of voltage_V -> sensor, dt = %g s\n", static_cast<long long>(all.samples()), dt);
     // [end]
 
@@ -67,8 +67,9 @@ int main(int argc, char** argv) try {
     all.u.array() -= u0;
     all.y.array() -= y0;
     const Eigen::Index half = all.samples() / 2;
-    const id_data est = make_id_data(all.u.topRows(half), all.y.topRows(half), dt);
-    const id_data val = make_id_data(all.u.bottomRows(all.samples() - half), all.y.bottomRows(all.samples() - half), dt);
+    const identification_data est = make_identification_data(all.u.topRows(half), all.y.topRows(half), dt);
+    const identification_data val =
+        make_identification_data(all.u.bottomRows(all.samples() - half), all.y.bottomRows(all.samples() - half), dt);
     std::printf("operating point %.4f V, sensor %.3f; estimation %lld samples, validation %lld\n", u0, y0,
                 static_cast<long long>(est.samples()), static_cast<long long>(val.samples()));
     // [end]
@@ -92,9 +93,9 @@ int main(int argc, char** argv) try {
     // pole forgets the initial state within about 40 samples of 7078.
     const vector<double, 1> x1 = vector<double, 1>::Zero();
     const vector<double, 2> x_val = vector<double, 2>::Zero();
-    const double fit1 = fit_percent(first.model, x1, val.u, val.y);
-    const double fit_est = fit_percent(id, est.u, est.y);
-    const double fit_val = fit_percent(id.model, x_val, val.u, val.y);
+    const double fit1 = goodness_of_fit(first.model, x1, val.u, val.y);
+    const double fit_est = goodness_of_fit(id, est.u, est.y);
+    const double fit_val = goodness_of_fit(id.model, x_val, val.u, val.y);
     std::printf("validation fit: order 1 %.2f %%, order 2 %.2f %% (estimation %.2f %%)\n", fit1, fit_val, fit_est);
     const residual_analysis ra = analyze_residuals(id.model, x_val, val.u, val.y);
     std::printf("residuals: white %s (%d of 25 lags outside), independent of the input %s (%d of 51 outside)\n",

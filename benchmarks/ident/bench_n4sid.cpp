@@ -50,7 +50,7 @@ void run(benchmark::State& state, const std::string& rel, int block_rows, int me
         benchmark::DoNotOptimize(id.model.A.data());
     }
     const auto id = identify();
-    const Eigen::VectorXd fit = sloop::fit_percent_per_output(d.y, sloop::simulate_output(id.model, id.x0, d.u));
+    const Eigen::VectorXd fit = sloop::goodness_of_fit_per_output(d.y, sloop::simulate_output(id.model, id.x0, d.u));
     for (Eigen::Index j = 0; j < fit.size(); ++j) state.counters["fit" + std::to_string(j + 1)] = fit(j);
 }
 

@@ -20,7 +20,7 @@ inline sloop::bouc_wen_hysteresis<double> bouc_wen_actuator() {
 
 struct fitted_operator {
     sloop::prandtl_ishlinskii<double, 10> model;
-    double fit_percent = 0;
+    double goodness_of_fit = 0;
 };
 
 // A 1 Hz cosine from 0 V whose peak decays from peak_voltage to 30 % of it,

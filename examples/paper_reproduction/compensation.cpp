@@ -46,7 +46,7 @@ void compensation(stage_context& c) {
         }
         save_csv(out, "compensation.csv", {"t_s", "reference_m", "pid_m", "pid_ff_m", "linear_m"},
                  {t, r, ya, yb, yl});
-        rep.compensation(fitted.fit_percent, {{"PID alone", rms(a), ise(closed_loop(biased, c, paper::drive(), plain), h)},
+        rep.compensation(fitted.goodness_of_fit, {{"PID alone", rms(a), ise(closed_loop(biased, c, paper::drive(), plain), h)},
                                               {"PID + inverse PI", rms(b), ise(closed_loop(biased, c, paper::drive(), compensated), h)},
                                               {"no hysteresis (reference)", rms(lin), ise(closed_loop(biased, c, paper::drive(), paper::plant()), h)}});
         log.done("error RMS " + paper::fmt("%.1f", 1e9 * rms(a)) + " nm -> " + paper::fmt("%.1f", 1e9 * rms(b)) +

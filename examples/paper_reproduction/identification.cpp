@@ -36,7 +36,7 @@ void experiment_and_identification(stage_context& c) {
     const auto identified = d2c(rf.model);
     const auto id_sum = paper::describe(identified);
     const auto table1 = paper::describe(paper::plant());
-    const double fit = fit_percent(rf.model, rf.x0, rec.voltage, rec.measured);
+    const double fit = goodness_of_fit(rf.model, rf.x0, rec.voltage, rec.measured);
     const Eigen::VectorXd y_model = simulate_output(rf.model, rf.x0, rec.voltage);
     save_csv(out, "experiment.csv", {"t_s", "voltage_V", "measured_m", "noise_free_m", "model_m"},
              {t_id, col(rec.voltage), col(rec.measured), col(rec.noise_free), col(y_model)});

@@ -1,7 +1,7 @@
 // libFuzzer target: the identification data path on arbitrary bytes. CSV
-// text -> table -> make_id_data (first column as input, last as output,
-// and a two-input variant) -> for a small record an ARX(2,2,1) fit, its
-// simulated output and the fit percentage. Each step either succeeds with
+// text -> table -> make_identification_data (first column as input, last as
+// output, and a two-input variant) -> for a small record an ARX(2,2,1) fit,
+// its simulated output and its goodness of fit. Each step either succeeds with
 // finite numbers or throws its documented exception, named by its function.
 #include "fuzz_check.hpp"
 
@@ -23,8 +23,9 @@ namespace {
 // is one QR and exercises the same data checks.
 constexpr Eigen::Index max_arx_samples = 2000;
 
-void identify(const sloop::id_data& d) {
-    require(d.samples() >= 2 && d.u.allFinite() && d.y.allFinite() && d.dt > 0, "make_id_data let bad data through");
+void identify(const sloop::identification_data& d) {
+    require(d.samples() >= 2 && d.u.allFinite() && d.y.allFinite() && d.dt > 0,
+            "make_identification_data let bad data through");
     if (d.inputs() != 1 || d.outputs() != 1 || d.samples() > max_arx_samples) return;
     sloop::arx_model<2, 2, 1> m;
     try {
@@ -42,19 +43,19 @@ void identify(const sloop::id_data& d) {
     const Eigen::VectorXd y = sloop::simulate_output(ss, sloop::vector<double, 2>::Zero().eval(), d.u);
     require(y.size() == d.samples(), "simulate_output changed the record length");
     try {
-        const auto f = sloop::fit_percent_per_output(d.y, y);
+        const auto f = sloop::goodness_of_fit_per_output(d.y, y);
         // +-inf is the documented answer of a model whose simulation diverges
-        require(!std::isnan(f(0)), "fit_percent is NaN");
+        require(!std::isnan(f(0)), "goodness_of_fit is NaN");
     } catch (const std::domain_error& e) {
-        require_named(e.what(), "fit_percent: ");  // a constant output
+        require_named(e.what(), "goodness_of_fit: ");  // a constant output
     }
 }
 
 void from_table(const sloop::table& t, const std::vector<std::string>& in, const std::vector<std::string>& out) {
     try {
-        identify(sloop::make_id_data(t, in, out, 1e-3));
+        identify(sloop::make_identification_data(t, in, out, 1e-3));
     } catch (const std::invalid_argument& e) {
-        require_named(e.what(), "make_id_data: ");
+        require_named(e.what(), "make_identification_data: ");
     }
 }
 
@@ -72,7 +73,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string absent = t.names.front() + "?";
     while (std::find(t.names.begin(), t.names.end(), absent) != t.names.end()) absent += '?';
     try {
-        (void)sloop::make_id_data(t, {absent}, {t.names.back()});
+        (void)sloop::make_identification_data(t, {absent}, {t.names.back()});
         sloop_fuzz::fail("a missing column was accepted");
     } catch (const std::out_of_range& e) {
         require_named(e.what(), "table: no column named");

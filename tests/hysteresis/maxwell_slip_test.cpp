@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <random>
+#include <type_traits>
 
 namespace hysteresis_maxwell_slip_test {  // the names of this file stay its own in a unity build
 
@@ -89,6 +90,14 @@ TEST_CASE("Maxwell slip validates its parameters and its input record", "[hyster
     v(2) = std::numeric_limits<double>::infinity();
     CHECK_THROWS_WITH(m.response(v), Catch::Contains("maxwell_slip::response: v(2) = inf"));
 }
+
+// The options' name before issue 16, kept for one release (README,
+// changelog); its deprecation warning is silenced here only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+static_assert(std::is_same_v<operator_fit_options, fit_prandtl_ishlinskii_options>);
+#pragma GCC diagnostic pop
+static_assert(std::is_same_v<fit_maxwell_slip_options, fit_prandtl_ishlinskii_options>);
 
 TEST_CASE("Maxwell-slip fit rejects a bad threshold_span and an output with no hysteresis", "[hysteresis][maxwell][fit][errors]") {
     const Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(300, 0.0, 12.0).array().sin();

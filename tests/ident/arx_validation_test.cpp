@@ -91,7 +91,7 @@ TEST_CASE("residual tests accept the right model and reject wrong ones", "[ident
     CHECK(right.independent);
     // a first-order model of the wrong dynamics leaves coloured,
     // input-dependent residuals (built by hand: an order-1 subspace fit of
-    // this record can come out unstable, which estimate_bd_x0 rightly refuses)
+    // this record can come out unstable, which fit_input_matrices rightly refuses)
     discrete_state_space<double, 1, 1, 1> low;
     low.A << 0.5;
     low.B << 1.0;

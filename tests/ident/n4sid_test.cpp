@@ -21,7 +21,7 @@ TEST_CASE("the identification contract compiles and runs", "[ident][contract]") 
     const Eigen::VectorXd u = white(2000, 1, 1);
     const Eigen::VectorXd y = Eigen::VectorXd(simulate_output(truth, truth.initial_state(), u)) + white(2000, 1, 2, 0.01);
     const auto id = n4sid<4>(u, y, {.block_rows = 15});
-    const double fit = fit_percent(id, u, y);
+    const double fit = goodness_of_fit(id, u, y);
     const auto sv = id.singular_values;
     const auto m = id.model;
     static_assert(std::is_same_v<std::remove_const_t<decltype(m)>, discrete_state_space<double, 4, 1, 1>>);
@@ -46,7 +46,7 @@ TEST_CASE("noise-free SISO data are reproduced exactly", "[ident]") {
         // exact data: round-off level agreement (errors ~1e-12 observed)
         CHECK(max_pole_error<4>(id.model.A, truth.A) < 1e-8);
         CHECK(markov_error(id.model, truth, 20) < 1e-8);
-        CHECK(fit_percent(id, u, y) > 100.0 - 1e-6);
+        CHECK(goodness_of_fit(id, u, y) > 100.0 - 1e-6);
         CHECK(suggest_order(id.singular_values) == 4);
     }
 }
@@ -63,7 +63,7 @@ TEST_CASE("noisy SISO data: poles, DC gain and Markov parameters within toleranc
         const auto id = w == subspace_weighting::moesp ? moesp<4>(u, y, {.block_rows = 10})
                                                       : n4sid<4>(u, y, {.block_rows = 10, .weighting = w});
         CAPTURE(static_cast<int>(w), max_pole_error<4>(id.model.A, truth.A), dc_gain(id.model)(0, 0), dc,
-                markov_error(id.model, truth, 20), fit_percent(id, u, y));
+                markov_error(id.model, truth, 20), goodness_of_fit(id, u, y));
         // White output noise at 5% RMS over 4000 samples: parameter errors scale
         // like 0.05/sqrt(4000) ~ 1e-3 times a conditioning factor. Observed with
         // this seed: MOESP poles 4e-3, Markov 2e-3, DC 2e-4; CVA alike; the
@@ -77,8 +77,8 @@ TEST_CASE("noisy SISO data: poles, DC gain and Markov parameters within toleranc
         CHECK(std::abs(dc_gain(id.model)(0, 0) - dc) < (plain ? 0.1 : 0.002));
         CHECK(markov_error(id.model, truth, 20) < (plain ? 0.05 : 0.01));
         // the ideal fit is 100 (1 - 0.05) = 95: noise alone costs 5 points
-        CHECK(fit_percent(id, u, y) > 94.0);
-        CHECK(fit_percent(id, u, y0) > (plain ? 97.0 : 99.0));
+        CHECK(goodness_of_fit(id, u, y) > 94.0);
+        CHECK(goodness_of_fit(id, u, y0) > (plain ? 97.0 : 99.0));
         if (!plain) CHECK(suggest_order(id.singular_values, 8) == 4);
     }
 }
@@ -93,7 +93,7 @@ TEST_CASE("noisy MIMO data (2 inputs, 2 outputs, feedthrough) are recovered", "[
     for (auto method : {0, 1}) {
         const subspace_options o{.block_rows = 8, .feedthrough = true};
         const auto id = method == 0 ? n4sid<3, 2, 2>(u, y, o) : moesp<3, 2, 2>(u, y, o);
-        const auto fit = fit_percent(id, u, y);
+        const auto fit = goodness_of_fit(id, u, y);
         static_assert(std::is_same_v<decltype(fit), const vector<double, 2>>);
         CAPTURE(method, max_pole_error<3>(id.model.A, truth.A), markov_error(id.model, truth, 15), fit.transpose());
         // noise is ~1.5% of the output RMS: errors seen ~1e-3, tolerance tenfold
@@ -162,6 +162,6 @@ TEST_CASE("bad data are rejected with a clear message", "[ident][errors]") {
     CHECK_THROWS_WITH(n4sid<4>(u, y, {.block_rows = 4}), Catch::Contains("smaller than the number of block rows"));
     CHECK_THROWS_WITH(n4sid<4>(Eigen::VectorXd::Zero(500), y), Catch::Contains("identically zero"));
     CHECK_THROWS_AS((n4sid<2, 2, 1>(Eigen::MatrixXd(u), Eigen::MatrixXd(y))), std::invalid_argument);
-    CHECK_THROWS_AS(make_id_data(u, y, -1.0), std::invalid_argument);
+    CHECK_THROWS_AS(make_identification_data(u, y, -1.0), std::invalid_argument);
 }
 }  // namespace ident_n4sid_test

@@ -32,11 +32,11 @@ std::string at(const std::string& rel) { return std::string(SLOOP_DATA_DIR) + "/
 
 TEST_CASE("SLICOT IB01AD example: order 4 with 15 block rows", "[ident][real]") {
     if (!have("slicot/ib01_example.csv")) return;
-    const id_data d = read_id_data(at("slicot/ib01_example.csv"), {"u"}, {"y"});
+    const identification_data d = read_identification_data(at("slicot/ib01_example.csv"), {"u"}, {"y"});
     const Eigen::VectorXd u = d.u.col(0), y = d.y.col(0);
     const auto id = n4sid<4>(u, y, {.block_rows = 15, .feedthrough = true});
     const auto mo = moesp<4>(u, y, {.block_rows = 15, .feedthrough = true});
-    const double fit = fit_percent(id, u, y), fit_mo = fit_percent(mo, u, y);
+    const double fit = goodness_of_fit(id, u, y), fit_mo = goodness_of_fit(mo, u, y);
     WARN("ib01: sloop n4sid fit " << fit << " %, moesp " << fit_mo << " % (Octave n4sid 84.317, moesp 77.676)");
     // the reference run finds order 4: the helper agrees (MOESP singular values, 15 block rows)
     CHECK(suggest_order(subspace_singular_values(u, y, {.block_rows = 15}), 10) == 4);
@@ -46,10 +46,10 @@ TEST_CASE("SLICOT IB01AD example: order 4 with 15 block rows", "[ident][real]") 
 
 TEST_CASE("DaISy robot arm, order 4", "[ident][real]") {
     if (!have("daisy/robot_arm.csv")) return;
-    const id_data d = read_id_data(at("daisy/robot_arm.csv"), {"u"}, {"y"});
+    const identification_data d = read_identification_data(at("daisy/robot_arm.csv"), {"u"}, {"y"});
     const auto id = n4sid<4>(d.u, d.y, {.feedthrough = true});
     const auto mo = moesp<4>(d.u, d.y, {.feedthrough = true});
-    const double fit = fit_percent(id, d.u, d.y), fit_mo = fit_percent(mo, d.u, d.y);
+    const double fit = goodness_of_fit(id, d.u, d.y), fit_mo = goodness_of_fit(mo, d.u, d.y);
     WARN("robot arm: sloop n4sid fit " << fit << " %, moesp " << fit_mo << " % (Octave n4sid 94.570, moesp -16.19)");
     CHECK(fit_mo > 94.570 - 0.5);
     CHECK(fit > 94.570 - 0.5);
@@ -59,9 +59,9 @@ TEST_CASE("DaISy robot arm, order 4", "[ident][real]") {
     for (auto w : {subspace_weighting::none, subspace_weighting::moesp, subspace_weighting::cva}) {
         const auto one = n4sid<4>(d.u, d.y, {.feedthrough = true, .weighting = w});
         CHECK(one.weighting == w);
-        best = std::max(best, fit_percent(one, d.u, d.y));
+        best = std::max(best, goodness_of_fit(one, d.u, d.y));
         // the unweighted 1994 projection is the weak one here (79 %)
-        if (w == subspace_weighting::none) CHECK(fit_percent(one, d.u, d.y) > 78.0);
+        if (w == subspace_weighting::none) CHECK(goodness_of_fit(one, d.u, d.y) > 78.0);
     }
     CHECK(id.weighting != subspace_weighting::automatic);
     CHECK(fit == Approx(best).epsilon(1e-12));
@@ -69,11 +69,11 @@ TEST_CASE("DaISy robot arm, order 4", "[ident][real]") {
 
 TEST_CASE("DaISy CD player arm, two inputs and two outputs, order 8", "[ident][real][mimo]") {
     if (!have("daisy/cd_player_arm.csv")) return;
-    const id_data d = read_id_data(at("daisy/cd_player_arm.csv"), {"u1", "u2"}, {"y1", "y2"});
+    const identification_data d = read_identification_data(at("daisy/cd_player_arm.csv"), {"u1", "u2"}, {"y1", "y2"});
     const auto id = n4sid<8, 2, 2>(d, {.feedthrough = true});
-    const auto fit = fit_percent(id, d.u, d.y);
+    const auto fit = goodness_of_fit(id, d.u, d.y);
     const auto mo = moesp<8, 2, 2>(d, {.feedthrough = true});
-    const auto fit_mo = fit_percent(mo, d.u, d.y);
+    const auto fit_mo = goodness_of_fit(mo, d.u, d.y);
     WARN("cd player: sloop n4sid fit " << fit.transpose() << " %, moesp " << fit_mo.transpose()
                                        << " % (Octave n4sid 30.92 60.85)");
     CHECK(fit(0) > 30.924 - 0.5);
@@ -90,12 +90,13 @@ TEST_CASE("P-885 piezo record: an unstable MOESP model is returned flagged, n4si
     // n4sid's automatic weighting keeps the stable plain projection.
     if (!have("piezo/p885_feedforward_test.csv")) return;
     const double dt = 0.005;
-    id_data all = read_id_data(at("piezo/p885_feedforward_test.csv"), {"voltage_V"}, {"sensor"}, dt);
+    identification_data all =
+        read_identification_data(at("piezo/p885_feedforward_test.csv"), {"voltage_V"}, {"sensor"}, dt);
     all.u.array() -= all.u.mean();
     all.y.array() -= all.y.mean();
     const Eigen::Index half = all.samples() / 2;
     const Eigen::Index rest = all.samples() - half;
-    const id_data val = make_id_data(all.u.bottomRows(rest), all.y.bottomRows(rest), dt);
+    const identification_data val = make_identification_data(all.u.bottomRows(rest), all.y.bottomRows(rest), dt);
     const subspace_options opt{.block_rows = 3};
 
     const auto mo = moesp<2>(val, opt);
@@ -112,7 +113,7 @@ TEST_CASE("P-885 piezo record: an unstable MOESP model is returned flagged, n4si
     CHECK(all_finite(mo.model.B));
     CHECK(all_finite(mo.x0));
     // its simulation diverges over the record: the fit says so, without NaN
-    const double fit_mo = fit_percent(mo, val.u, val.y);
+    const double fit_mo = goodness_of_fit(mo, val.u, val.y);
     CHECK(fit_mo == -std::numeric_limits<double>::infinity());
     // n4sid with MOESP's weight is the same unstable model ...
     const auto n4_moesp = n4sid<2>(val, {.block_rows = 3, .weighting = subspace_weighting::moesp});
@@ -121,7 +122,7 @@ TEST_CASE("P-885 piezo record: an unstable MOESP model is returned flagged, n4si
     // ... and the automatic choice passes over it (and CVA's, also unstable)
     // for the stable plain projection: fit 96.07 % measured.
     const auto n4 = n4sid<2>(val, opt);
-    const double fit = fit_percent(n4, val.u, val.y);
+    const double fit = goodness_of_fit(n4, val.u, val.y);
     WARN("P-885, 3 block rows: n4sid (" << to_string(n4.weighting) << ") fit " << fit << " %, spectral radius "
                                         << n4.spectral_radius);
     CHECK(n4.stable);

@@ -50,7 +50,7 @@ TEST_CASE("refine improves or keeps a subspace estimate on noisy data", "[ident]
     const auto id = n4sid<2>(u, y);
     const auto r = refine(id, u, y);
     CHECK(r.cost_after <= r.cost_before);
-    CHECK(fit_percent(r.model, r.x0, u, y) >= fit_percent(id, u, y) - 1e-9);
+    CHECK(goodness_of_fit(r.model, r.x0, u, y) >= goodness_of_fit(id, u, y) - 1e-9);
     // with output-error noise the refined model is the ML estimate: its poles are within noise of the truth
     CHECK(max_pole_error<2>(r.model.A, truth.A) < 0.02);
 }

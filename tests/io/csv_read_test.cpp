@@ -67,7 +67,8 @@ TEST_CASE("random decimal literals read bit for bit as strtod reads them", "[io]
             if (i == point && i > 0) s += '.';
             s += static_cast<char>('0' + (i == 0 ? 1 + digit(rng) % 9 : digit(rng)));
         }
-        s += (coin(rng) ? "e" : "E") + std::to_string(k % 2 ? wide(rng) : near_min(rng));  // half near the subnormals
+        s += coin(rng) ? "e" : "E";
+        s += std::to_string(k % 2 ? wide(rng) : near_min(rng));  // half near the subnormals
         const double expect = strtod_of(s);
         INFO(s);
         if (std::isinf(expect)) {
@@ -205,28 +206,29 @@ TEST_CASE("a missing column lists the columns there are", "[io][csv][errors]") {
                                          Catch::Contains("its 3 columns are 't_s', 'Voltage', 'sensor'"));
     CHECK_THROWS_WITH(t.column("voltage"), Catch::Contains("did you mean 'Voltage'?"));
     // the identification path says the same
-    CHECK_THROWS_WITH(read_id_data(path, {"voltage"}, {"sensor"}), Catch::Contains("did you mean 'Voltage'?"));
+    CHECK_THROWS_WITH(read_identification_data(path, {"voltage"}, {"sensor"}),
+                      Catch::Contains("did you mean 'Voltage'?"));
     std::remove(path.c_str());
 }
 
 TEST_CASE("CSV to identification data: names, checks and the file in the message", "[io][csv][ident]") {
     const auto path = temp_path("id.csv");
     write_bytes(path, "\xEF\xBB\xBF\"t\";\"u\";\"y\"\r\n0;1;2\r\n1;3;4\r\n2;5;6\r\n");
-    const id_data d = read_id_data(path, {"u"}, {"y"}, 0.25);
+    const identification_data d = read_identification_data(path, {"u"}, {"y"}, 0.25);
     CHECK(d.samples() == 3);
     CHECK(d.u(2, 0) == 5.0);
     CHECK(d.y(1, 0) == 4.0);
     CHECK(d.dt == 0.25);
     write_bytes(path, "u,y\n1,2\n");
-    CHECK_THROWS_WITH(read_id_data(path, {"u"}, {"y"}),
+    CHECK_THROWS_WITH(read_identification_data(path, {"u"}, {"y"}),
                       Catch::Contains("at least 2 are needed") && Catch::Contains("data from '" + path + "'"));
     std::remove(path.c_str());
     // from a table held in memory
     const auto t = parse_csv("u1,u2,y\n1,2,3\n4,5,6\n7,8,9\n");
-    const id_data m = make_id_data(t, {"u1", "u2"}, {"y"});
+    const identification_data m = make_identification_data(t, {"u1", "u2"}, {"y"});
     CHECK(m.inputs() == 2);
     CHECK(m.u(1, 1) == 5.0);
-    CHECK_THROWS_AS(make_id_data(t, {"u1"}, {"y"}, -1.0), std::invalid_argument);
+    CHECK_THROWS_AS(make_identification_data(t, {"u1"}, {"y"}, -1.0), std::invalid_argument);
 }
 
 TEST_CASE("the shipped data sets read as a plain split-and-strtod reader reads them", "[io][csv]") {

@@ -15,11 +15,19 @@
 
 namespace sloop {
 
-struct operator_fit_options {
+// The options of fit_prandtl_ishlinskii; fit_maxwell_slip puts its
+// deflection limits on the same grid and takes the same options.
+struct fit_prandtl_ishlinskii_options {
     // Largest threshold as a fraction of half the input range; a play whose
     // threshold exceeds the half-range never moves and carries no information.
     double threshold_span = 1.0;
 };
+using fit_maxwell_slip_options = fit_prandtl_ishlinskii_options;
+
+// The name before issue 16 (options are named after their function), kept
+// for one release (README, changelog).
+using operator_fit_options [[deprecated("use fit_prandtl_ishlinskii_options or fit_maxwell_slip_options")]] =
+    fit_prandtl_ishlinskii_options;
 
 namespace detail {
 inline void check_fit_record(const Eigen::VectorXd& v, const Eigen::VectorXd& y, int n, const char* who) {
@@ -32,7 +40,8 @@ inline void check_fit_record(const Eigen::VectorXd& v, const Eigen::VectorXd& y,
 // The largest threshold, span * (max v - min v) / 2: finite and > 0, or the
 // grid (and every threshold on it) would be NaN or infinite. The grid is
 // built as half * i / n, so half * n must be finite too.
-inline double threshold_half_range(const Eigen::VectorXd& v, const operator_fit_options& opt, int n, const char* who) {
+inline double threshold_half_range(const Eigen::VectorXd& v, const fit_prandtl_ishlinskii_options& opt, int n,
+                                   const char* who) {
     const double span = opt.threshold_span;
     if (!(span > 0.0) || !std::isfinite(span))
         throw parameter_error(who, "threshold_span", span,
@@ -87,7 +96,7 @@ offset_nnls_result nnls_with_offset(const MH& h, const Eigen::VectorXd& y) {
 // N plays on thresholds r_i = i/N * span * (max v - min v)/2, i = 0..N-1.
 template <int N>
 [[nodiscard]] prandtl_ishlinskii<double, N> fit_prandtl_ishlinskii(const Eigen::VectorXd& v, const Eigen::VectorXd& y,
-                                                                   operator_fit_options opt = {}) {
+                                                                   fit_prandtl_ishlinskii_options opt = {}) {
     detail::check_fit_record(v, y, N, "fit_prandtl_ishlinskii");
     const double half = detail::threshold_half_range(v, opt, N, "fit_prandtl_ishlinskii");
     Eigen::VectorXd r(N);
@@ -119,7 +128,7 @@ template <int N>
 // f_i / k_i stays defined.
 template <int N>
 [[nodiscard]] maxwell_slip<double, N> fit_maxwell_slip(const Eigen::VectorXd& v, const Eigen::VectorXd& y,
-                                                       operator_fit_options opt = {}) {
+                                                       fit_maxwell_slip_options opt = {}) {
     detail::check_fit_record(v, y, N + 1, "fit_maxwell_slip");
     const double half = detail::threshold_half_range(v, opt, N, "fit_maxwell_slip");
     Eigen::VectorXd r(N);

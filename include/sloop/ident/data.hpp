@@ -15,7 +15,7 @@
 namespace sloop {
 
 // u is N x Nu, y is N x Ny: row k holds the samples taken at t = k * dt.
-struct id_data {
+struct identification_data {
     Eigen::MatrixXd u;
     Eigen::MatrixXd y;
     double dt = 1.0;
@@ -58,18 +58,20 @@ void check_io(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y, Ei
 
 // Builds checked data; a record shorter than min_samples is rejected.
 template <class DU, class DY>
-[[nodiscard]] id_data make_id_data(const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y, double dt = 1.0,
-                                   Eigen::Index min_samples = 2) {
-    detail::check_io(u, y, min_samples, "make_id_data");
-    detail::require_sample_time("make_id_data", "dt", dt);
-    return id_data{u.template cast<double>(), y.template cast<double>(), dt};
+[[nodiscard]] identification_data make_identification_data(const Eigen::MatrixBase<DU>& u,
+                                                           const Eigen::MatrixBase<DY>& y, double dt = 1.0,
+                                                           Eigen::Index min_samples = 2) {
+    detail::check_io(u, y, min_samples, "make_identification_data");
+    detail::require_sample_time("make_identification_data", "dt", dt);
+    return identification_data{u.template cast<double>(), y.template cast<double>(), dt};
 }
 
 // Builds checked data from named columns of a table (read_csv, parse_csv);
 // a missing name is an error that lists the columns the table has.
-[[nodiscard]] inline id_data make_id_data(const table& t, const std::vector<std::string>& input_names,
-                                          const std::vector<std::string>& output_names, double dt = 1.0,
-                                          Eigen::Index min_samples = 2) {
+[[nodiscard]] inline identification_data make_identification_data(const table& t,
+                                                                  const std::vector<std::string>& input_names,
+                                                                  const std::vector<std::string>& output_names,
+                                                                  double dt = 1.0, Eigen::Index min_samples = 2) {
     auto gather = [&](const std::vector<std::string>& names) {
         Eigen::MatrixXd m(static_cast<Eigen::Index>(t.rows()), static_cast<Eigen::Index>(names.size()));
         for (std::size_t j = 0; j < names.size(); ++j) m.col(static_cast<Eigen::Index>(j)) = t.vector_of(names[j]);
@@ -77,7 +79,7 @@ template <class DU, class DY>
     };
     const Eigen::MatrixXd u = gather(input_names), y = gather(output_names);
     try {
-        return make_id_data(u, y, dt, min_samples);
+        return make_identification_data(u, y, dt, min_samples);
     } catch (const std::invalid_argument& e) {
         if (t.source.empty()) throw;
         throw std::invalid_argument(std::string(e.what()) + " (data from '" + t.source + "')");
@@ -85,18 +87,20 @@ template <class DU, class DY>
 }
 
 // Reads the named input and output columns of a CSV file (one header line).
-inline id_data read_id_data(const std::string& path, const std::vector<std::string>& input_names,
-                            const std::vector<std::string>& output_names, double dt = 1.0,
-                            const csv_options& options = {}) {
-    return make_id_data(read_csv(path, options), input_names, output_names, dt);
+inline identification_data read_identification_data(const std::string& path,
+                                                    const std::vector<std::string>& input_names,
+                                                    const std::vector<std::string>& output_names, double dt = 1.0,
+                                                    const csv_options& options = {}) {
+    return make_identification_data(read_csv(path, options), input_names, output_names, dt);
 }
 
 // Writes t, the inputs and the outputs, with the given column names.
-inline void write_id_data(const std::string& path, const id_data& d, const std::vector<std::string>& input_names,
-                          const std::vector<std::string>& output_names) {
+inline void write_identification_data(const std::string& path, const identification_data& d,
+                                      const std::vector<std::string>& input_names,
+                                      const std::vector<std::string>& output_names) {
     if (static_cast<Eigen::Index>(input_names.size()) != d.inputs() ||
         static_cast<Eigen::Index>(output_names.size()) != d.outputs())
-        throw std::invalid_argument("write_id_data: one name per input and per output channel is needed");
+        throw std::invalid_argument("write_identification_data: one name per input and per output channel is needed");
     std::vector<std::string> names{"t"};
     std::vector<std::vector<double>> cols(1);
     for (Eigen::Index k = 0; k < d.samples(); ++k) cols[0].push_back(static_cast<double>(k) * d.dt);
@@ -109,6 +113,31 @@ inline void write_id_data(const std::string& path, const id_data& d, const std::
     add(d.u, input_names);
     add(d.y, output_names);
     write_csv(path, names, cols);
+}
+
+// The names before issue 16 (no abbreviation in public names), kept for one
+// release (README, changelog).
+using id_data [[deprecated("use identification_data")]] = identification_data;
+
+template <class DU, class DY>
+[[deprecated("use make_identification_data")]] [[nodiscard]] identification_data make_id_data(
+    const Eigen::MatrixBase<DU>& u, const Eigen::MatrixBase<DY>& y, double dt = 1.0, Eigen::Index min_samples = 2) {
+    return make_identification_data(u, y, dt, min_samples);
+}
+[[deprecated("use make_identification_data")]] [[nodiscard]] inline identification_data make_id_data(
+    const table& t, const std::vector<std::string>& input_names, const std::vector<std::string>& output_names,
+    double dt = 1.0, Eigen::Index min_samples = 2) {
+    return make_identification_data(t, input_names, output_names, dt, min_samples);
+}
+[[deprecated("use read_identification_data")]] inline identification_data read_id_data(
+    const std::string& path, const std::vector<std::string>& input_names,
+    const std::vector<std::string>& output_names, double dt = 1.0, const csv_options& options = {}) {
+    return read_identification_data(path, input_names, output_names, dt, options);
+}
+[[deprecated("use write_identification_data")]] inline void write_id_data(
+    const std::string& path, const identification_data& d, const std::vector<std::string>& input_names,
+    const std::vector<std::string>& output_names) {
+    write_identification_data(path, d, input_names, output_names);
 }
 
 }  // namespace sloop

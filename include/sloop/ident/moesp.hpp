@@ -18,7 +18,7 @@ template <int Nx, int Nu = 1, int Ny = 1, class DU, class DY>
 
 // From checked data; the model takes the data's sample time.
 template <int Nx, int Nu = 1, int Ny = 1>
-[[nodiscard]] subspace_result<Nx, Nu, Ny> moesp(const id_data& d, subspace_options options = {}) {
+[[nodiscard]] subspace_result<Nx, Nu, Ny> moesp(const identification_data& d, subspace_options options = {}) {
     options.dt = d.dt;
     return detail::subspace_identify<Nx, Nu, Ny>(d.u, d.y, options, subspace_weighting::moesp, "moesp");
 }

@@ -21,7 +21,7 @@ template <int Nx, int Nu = 1, int Ny = 1, class DU, class DY>
 
 // From checked data; the model takes the data's sample time.
 template <int Nx, int Nu = 1, int Ny = 1>
-[[nodiscard]] subspace_result<Nx, Nu, Ny> n4sid(const id_data& d, subspace_options options = {}) {
+[[nodiscard]] subspace_result<Nx, Nu, Ny> n4sid(const identification_data& d, subspace_options options = {}) {
     options.dt = d.dt;
     return detail::subspace_identify<Nx, Nu, Ny>(d.u, d.y, options, options.weighting, "n4sid");
 }

@@ -1,17 +1,20 @@
 #pragma once
-// The machinery N4SID and MOESP share: the block Hankel matrix of the data,
-// its LQ factor (Householder QR of the transpose, never the normal
-// equations), the weighted projection whose SVD gives the extended
-// observability matrix, A and C from its shift structure, then B, D and x0
-// by least squares on the simulated output (ident/bd_x0.hpp).
+// The subspace identification that N4SID and MOESP share, from the weighted
+// projection (ident/subspace_projection.hpp): A and C from the shift
+// structure of the extended observability matrix, then B, D and x0 by least
+// squares on the simulated output (ident/fit_input_matrices.hpp), the
+// candidate weightings compared by their simulation error; and the singular
+// values for order selection. The entry points are n4sid (ident/n4sid.hpp)
+// and moesp (ident/moesp.hpp).
 
 #include <sloop/blocks/state_space.hpp>
-#include <sloop/ident/bd_x0.hpp>
 #include <sloop/ident/data.hpp>
 #include <sloop/ident/fit.hpp>
+#include <sloop/ident/fit_input_matrices.hpp>
+#include <sloop/ident/subspace_options.hpp>
+#include <sloop/ident/subspace_projection.hpp>
 
 #include <Eigen/QR>
-#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
@@ -20,164 +23,10 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 
 namespace sloop {
 
-// The weights of the projection whose SVD gives the extended observability
-// matrix (Van Overschee & De Moor's unifying theorem, Automatica 32(12), 1996;
-// MATLAB's n4sid calls the choice N4Weight). All three see the same subspace
-// on ideal data; they differ in how noise and coloured inputs bias it.
-enum class subspace_weighting {
-    none,   // the plain oblique projection of Yf along Uf on the past (W1 = W2 = I)
-    moesp,  // W2 removes the future inputs: Yf projected on the complement of Uf
-    cva,    // canonical variates: W1 = (Yf P Yf')^(-1/2) as well, P that projector
-    automatic,  // all three from one LQ factor; keep the smallest simulation error
-};
-
-[[nodiscard]] constexpr std::string_view to_string(subspace_weighting w) {
-    switch (w) {
-        case subspace_weighting::none: return "none";
-        case subspace_weighting::moesp: return "moesp";
-        case subspace_weighting::cva: return "cva";
-        case subspace_weighting::automatic: return "automatic";
-    }
-    return "unknown";
-}
-
-struct subspace_options {
-    // Block rows i of the Hankel matrix (SLICOT's NOBR, Octave's 's'); 0 takes
-    // the rule of Octave's control package: min(2 Nx, Nx + 10), capped at
-    // floor((N + 1) / (2 (Nu + Ny + 1))) so that the Hankel matrix is tall.
-    int block_rows = 0;
-    bool feedthrough = false;  // estimate D (Octave's n4sid does; MATLAB's default does not)
-    bool estimate_x0 = true;   // false: the record starts at rest, x0 = 0
-    double dt = 1.0;           // sample time stored in the model
-    double rcond = 0.0;        // relative rank threshold of the pseudo-inverses; 0: machine precision
-    // n4sid only (moesp always weighs as MOESP). No weighting wins on every
-    // record: on the DaISy robot arm (order 4) the plain projection gives an
-    // unstable model and CVA fits 96 %; on the P-885 piezo record the plain
-    // one fits best. automatic, the default, computes the three models from
-    // the one LQ factor and keeps the one whose simulated output is closest
-    // to the data (the criterion fit_percent reports). Where the future
-    // outputs are noise-free, CVA's weight does not exist and MOESP's is used.
-    subspace_weighting weighting = subspace_weighting::automatic;
-};
-
-template <int Nx, int Nu, int Ny>
-struct subspace_result {
-    discrete_state_space<double, Nx, Nu, Ny> model;
-    vector<double, Nx> x0 = vector<double, Nx>::Zero();  // estimated initial state
-    Eigen::VectorXd singular_values;                     // of the weighted projection, i*Ny of them
-    int block_rows = 0;
-    subspace_weighting weighting = subspace_weighting::moesp;  // the one used (never automatic)
-    // An unstable model is returned, not thrown, so that it can be seen:
-    // stable is false when A has an eigenvalue on or outside the unit circle.
-    // Its simulated output grows without bound over a long record (the fit
-    // of fit_percent is then -inf or far below 0), so its B, D and x0 are
-    // fitted on the first fitted_samples samples only, over which A^k grows
-    // by at most about 1e6; a stable model is fitted on the whole record.
-    // fitted_samples is 0 (and B, D, x0 are 0) if even that prefix overflowed.
-    bool stable = true;
-    double spectral_radius = 0.0;  // largest |eigenvalue| of A
-    Eigen::Index fitted_samples = 0;
-};
-
 namespace detail {
-
-inline int max_block_rows(Eigen::Index n, Eigen::Index nu, Eigen::Index ny) {
-    return static_cast<int>((n + 1) / (2 * (nu + ny + 1)));
-}
-
-inline int choose_block_rows(int requested, int order, Eigen::Index n, Eigen::Index nu, Eigen::Index ny,
-                             const char* who) {
-    const int cap = max_block_rows(n, nu, ny);
-    const int i = requested > 0 ? requested : std::min(std::min(2 * order, order + 10), cap);
-    if (requested < 0) throw std::invalid_argument(std::string(who) + ": block_rows must be positive (or 0 for the default)");
-    if (i > cap)
-        throw std::invalid_argument(std::string(who) + ": " + std::to_string(i) + " block rows need at least " +
-                                    std::to_string(2 * i * (nu + ny + 1) - 1) + " samples, the record has " +
-                                    std::to_string(n));
-    if (i <= order)
-        throw std::invalid_argument(std::string(who) + ": the order (" + std::to_string(order) +
-                                    ") must be smaller than the number of block rows (" + std::to_string(i) +
-                                    "); give more block rows or a longer record");
-    return i;
-}
-
-// Per-channel RMS, so that volts and micrometres weigh alike in the SVD.
-inline Eigen::VectorXd channel_rms(const Eigen::MatrixXd& m, const char* who, const char* what) {
-    Eigen::VectorXd s = (m.colwise().squaredNorm() / static_cast<double>(m.rows())).cwiseSqrt().transpose();
-    for (Eigen::Index j = 0; j < s.size(); ++j)
-        if (!(s(j) > 0.0))
-            throw std::invalid_argument(std::string(who) + ": " + what + " channel " + std::to_string(j) +
-                                        " is identically zero");
-    return s;
-}
-
-struct projection {
-    Eigen::MatrixXd left;           // left singular vectors of the weighted projection
-    Eigen::VectorXd singular_values;
-    Eigen::MatrixXd unweight;       // W1^-1 (empty: W1 = I); the observability matrix is W1^-1 U1 S1^(1/2)
-};
-
-// The lower-triangular factor L of H = L Q' for the block Hankel matrix H of
-// the scaled data us (N x m), ys (N x l), rows ordered [Uf; Up; Yp; Yf] so
-// that the past Wp = [Up; Yp] is one contiguous block. Templates although
-// only MatrixXd reaches them: the QR and the SVDs are then instantiated by the
-// translation units that identify, not by every one that includes sloop.hpp
-// (they cost the compiler tens of seconds).
-template <class DU, class DY>
-Eigen::MatrixXd hankel_lq(const Eigen::MatrixBase<DU>& us, const Eigen::MatrixBase<DY>& ys, int i) {
-    const Eigen::Index m = us.cols(), l = ys.cols();
-    const Eigen::Index j = us.rows() - 2 * i + 1;
-    const Eigen::Index mi = m * i, li = l * i, r = 2 * (mi + li);
-    Eigen::MatrixXd ht(j, r);  // the block Hankel matrix, transposed
-    for (Eigen::Index t = 0; t < j; ++t) {
-        for (Eigen::Index k = 0; k < i; ++k) {
-            ht.block(t, k * m, 1, m) = us.row(t + i + k);
-            ht.block(t, mi + k * m, 1, m) = us.row(t + k);
-            ht.block(t, 2 * mi + k * l, 1, l) = ys.row(t + k);
-            ht.block(t, 2 * mi + li + k * l, 1, l) = ys.row(t + i + k);
-        }
-    }
-    ht /= std::sqrt(static_cast<double>(j));
-    Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(ht);  // in place: the Hankel matrix can be large
-    return qr.matrixQR().topRows(r).template triangularView<Eigen::Upper>().toDenseMatrix().transpose();
-}
-
-// The SVD of the projection weighted as asked (not automatic), from L.
-template <class DL>
-projection weighted_projection(const Eigen::MatrixBase<DL>& lower, Eigen::Index m, Eigen::Index l, int i,
-                               subspace_weighting weighting, double rcond) {
-    const Eigen::Index mi = m * i, li = l * i;
-    const Eigen::Index p1 = mi, p2 = mi + li, p3 = li;
-    const Eigen::MatrixXd l32 = lower.block(p1 + p2, p1, p3, p2);
-    Eigen::MatrixXd o, unweight;
-    if (weighting == subspace_weighting::none) {
-        // Oblique projection of Yf along Uf on Wp: L32 L22^+ [L21 L22].
-        // L22^+ by a complete orthogonal decomposition: the same minimum-norm
-        // solve as through its SVD, at a tenth of the cost.
-        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod22(lower.block(p1, p1, p2, p2));
-        if (rcond > 0.0) cod22.setThreshold(rcond);
-        const Eigen::MatrixXd coeff = cod22.solve(l32.transpose()).transpose();  // L32 L22^+
-        o = coeff * lower.block(p1, 0, p2, p1 + p2);
-    } else {
-        o = l32;  // Yf projected on the complement of Uf, restricted to the past
-        if (weighting == subspace_weighting::cva) {
-            // [L32 L33] F' = Yf P / sqrt(j): its SVD U S V' gives (Yf P Yf' / j)^(1/2) = U S U'.
-            const Eigen::MatrixXd f = lower.block(p1 + p2, p1, p3, p2 + p3);
-            Eigen::JacobiSVD<Eigen::MatrixXd> sf(f, Eigen::ComputeThinU);
-            const Eigen::VectorXd& sv = sf.singularValues();
-            if (sv(p3 - 1) > 1e-8 * sv(0)) {
-                o = sf.matrixU() * sv.cwiseInverse().asDiagonal() * sf.matrixU().transpose() * l32;
-                unweight = sf.matrixU() * sv.asDiagonal() * sf.matrixU().transpose();
-            }
-        }
-    }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(o, Eigen::ComputeThinU);
-    return {svd.matrixU(), svd.singularValues(), unweight};
-}
 
 // One weighting from L to a scaled model (A, C from the shift structure;
 // B, D, x0 by least squares on the simulated output) and its mean squared
@@ -186,7 +35,7 @@ template <int Nx, int Nu, int Ny>
 struct scaled_candidate {
     matrix<double, Nx, Nx> a;
     matrix<double, Ny, Nx> c;
-    bd_x0_estimate<Nx, Nu, Ny> e;
+    fit_input_matrices_result<Nx, Nu, Ny> e;
     Eigen::VectorXd singular_values;
     double error = 0.0;  // mean squared simulation error over the whole record
     double spectral_radius = 0.0;
@@ -261,8 +110,8 @@ scaled_candidate<Nx, Nu, Ny> identify_weighted(const Eigen::MatrixXd& lower, con
     const Eigen::Index parameters = (opt.estimate_x0 ? Nx : 0) + Nx * Nu + (opt.feedthrough ? Ny * Nu : 0);
     r.fitted_samples = fit_length(r.spectral_radius, us.rows(), parameters, i);
     try {
-        r.e = estimate_bd_x0<Nx, Nu, Ny>(r.a, r.c, us.topRows(r.fitted_samples), ys.topRows(r.fitted_samples),
-                                         opt.feedthrough, opt.estimate_x0);
+        r.e = fit_input_matrices<Nx, Nu, Ny>(r.a, r.c, us.topRows(r.fitted_samples), ys.topRows(r.fitted_samples),
+                                             opt.feedthrough, opt.estimate_x0);
     } catch (const std::domain_error&) {
         // Only an unstable A can overflow the simulated responses: keep it,
         // flagged, with B = D = 0 and x0 = 0 rather than hide it.
