@@ -8,6 +8,9 @@
 
 #include <sloop/sloop.hpp>
 
+#include "../../tests/support/hand_written_loop.hpp"
+#include "../support/paper_fixture.hpp"
+
 #include <Eigen/Dense>
 #include <benchmark/benchmark.h>
 
@@ -15,28 +18,21 @@
 
 namespace {
 
-constexpr double T = 6.173e6, v_lo = 0.0, v_hi = 180.0;
-constexpr double kp = 10.3147, ki = 6.0e3, kd = 0.0, tf = 1e-5;
+constexpr double T = sloop_bench::converter, v_lo = sloop_bench::drive_lower, v_hi = sloop_bench::drive_upper;
+constexpr double kp = sloop_bench::table2_kp, ki = sloop_bench::table2_ki, kd = 0.0, tf = 1e-5;
 constexpr double dt = 1e-6, duration = 0.02;
 constexpr double amp = 1.5e-6, freq = 100.0, duty = 0.5;
 
-sloop::state_space<double, 2, 1, 1> piezo() {
-    sloop::state_space<double, 2, 1, 1> p;
-    p.A << 0, 1, -1.9512e7, -57018;
-    p.B << 0.00591, -333.55;
-    p.C << 1, 0;
-    return p;
-}
+using sloop_bench::paper_plant;
 
 auto paper_loop() {
     sloop::pid<double> c;
     c.kp = kp;
     c.ki = ki;
     c.kd = kd;
-    c.tf = tf;
+    c.filter_time = tf;
     const sloop::pwm<double> r{.amplitude = amp, .frequency = freq, .duty = duty};
-    return sloop::closed_loop(r, c, sloop::series(sloop::gain<double>{T}, sloop::saturation<double>{v_lo, v_hi}),
-                              piezo());
+    return sloop::closed_loop(r, c, sloop_bench::paper_drive(), paper_plant());
 }
 
 void set_counters(benchmark::State& state, long long steps) {
@@ -58,38 +54,11 @@ void BM_sloop_ise(benchmark::State& state) {
 }
 BENCHMARK(BM_sloop_ise);
 
-// The same recursion by hand: ZOH matrices as scalars, the PID of
-// control/pid.hpp (clamping anti-windup, filtered derivative), the PWM of
-// reference/references.hpp, the divergence check. Discretization is inside
+// The same recursion by hand (tests/support/hand_written_loop.hpp, also the
+// tests' answer for ise()): ZOH matrices as scalars, the PID of
+// control/pid.hpp, the PWM, the divergence check. Discretization is inside
 // the timed call, as it is for ise().
-double hand_written_ise() {
-    const auto d = sloop::zoh(piezo(), dt);
-    const double a11 = d.A(0, 0), a12 = d.A(0, 1), a21 = d.A(1, 0), a22 = d.A(1, 1);
-    const double b1 = d.B(0, 0), b2 = d.B(1, 0);
-    const double u_lo = v_lo / T, u_hi = v_hi / T;
-    const long long n = std::llround(duration / dt);
-    double x1 = 0, x2 = 0, integral = 0, filtered = 0, previous = 0, sum = 0;
-    for (long long k = 0; k < n; ++k) {
-        const double t = static_cast<double>(k) * dt;
-        const double periods = t * freq;
-        const double phase = periods - std::floor(periods);
-        const double r = phase < duty ? amp : 0.0;
-        const double e = r - x1;
-        if (!std::isfinite(e)) return INFINITY;
-        const double dterm = (tf * filtered + kd * (e - previous)) / (tf + dt);
-        const double u = kp * e + integral + dterm;
-        const double push = ki * e;
-        if (!((u > u_hi && push > 0) || (u < u_lo && push < 0))) integral += ki * dt * e;
-        filtered = dterm;
-        previous = e;
-        const double v = std::clamp(T * u, v_lo, v_hi);
-        sum += e * e;
-        const double n1 = a11 * x1 + a12 * x2 + b1 * v;
-        x2 = a21 * x1 + a22 * x2 + b2 * v;
-        x1 = n1;
-    }
-    return std::isfinite(sum) ? sum * dt : INFINITY;
-}
+double hand_written_ise() { return sloop_test::hand_written_ise({kp, ki, kd, tf, dt, duration, amp, freq, duty}); }
 
 void BM_hand_written_ise(benchmark::State& state) {
     for (auto _ : state) {
@@ -104,7 +73,7 @@ BENCHMARK(BM_hand_written_ise);
 // What the loop looks like on dynamic-size Eigen types, written as a user
 // would without fixed sizes.
 double dynamic_eigen_ise() {
-    const auto d = sloop::zoh(piezo(), dt);
+    const auto d = sloop::zoh(paper_plant(), dt);
     const Eigen::MatrixXd A = d.A, B = d.B, C = d.C;
     Eigen::VectorXd x = Eigen::VectorXd::Zero(2);
     Eigen::VectorXd v = Eigen::VectorXd::Zero(1);

@@ -11,17 +11,13 @@
 
 #include <limits>
 
+#include "../support/paper_fixture.hpp"
+
 namespace {
 
 using namespace sloop;
 
-state_space<double, 2, 1, 1> paper_plant() {
-    state_space<double, 2, 1, 1> p;
-    p.A << 0, 1, -1.9512e7, -57018;
-    p.B << 0.00591, -333.55;
-    p.C << 1, 0;
-    return p;
-}
+using sloop_bench::paper_plant;
 
 // w^2 / (s^2 + 2 zeta w s + w^2) three times, w = 1e3, 5e3, 2e4 rad/s and
 // zeta = 0.05, 0.02, 0.1: x = [x1 x1' x2 x2' x3 x3'], each section driven by
@@ -47,7 +43,7 @@ pid<double> pi(double kp, double ki, double tf = 0.0) {
     pid<double> c;
     c.kp = kp;
     c.ki = ki;
-    c.tf = tf;
+    c.filter_time = tf;
     return c;
 }
 
@@ -75,10 +71,10 @@ void run(benchmark::State& state, const L& loop, double dt) {
 }
 
 void BM_margins_paper_pi(benchmark::State& state) {
-    run(state, closed_loop(step<double>{1e-6}, pi(10.3147, 6.0e3), gain<double>{6.173e6}, paper_plant()), 0.0);
+    run(state, closed_loop(step<double>{1e-6}, pi(sloop_bench::table2_kp, sloop_bench::table2_ki), gain<double>{sloop_bench::converter}, paper_plant()), 0.0);
 }
 void BM_margins_paper_tuned_100khz(benchmark::State& state) {
-    run(state, closed_loop(step<double>{1e-6}, pi(4.5599, 2.0e4, 5e-5), gain<double>{6.173e6}, paper_plant()), 1e-5);
+    run(state, closed_loop(step<double>{1e-6}, pi(sloop_bench::scenario_b_tuned_kp, sloop_bench::scenario_b_tuned_ki, 5e-5), gain<double>{sloop_bench::converter}, paper_plant()), 1e-5);
 }
 void BM_margins_resonant6(benchmark::State& state) {
     run(state, closed_loop(step<double>{1.0}, pi(0.3, 150.0), gain<double>{1.0}, resonant_plant()), 0.0);

@@ -14,16 +14,12 @@
 
 #include <benchmark/benchmark.h>
 
+#include "../support/paper_fixture.hpp"
+
 namespace {
 using namespace sloop;
 
-state_space<double, 2, 1, 1> table1() {
-    state_space<double, 2, 1, 1> p;
-    p.A << 0, 1, -1.9512e7, -57018;
-    p.B << 0.00591, -333.55;
-    p.C << 1, 0;
-    return p;
-}
+using sloop_bench::paper_plant;
 
 prandtl_ishlinskii<double, 10> pi10() {
     prandtl_ishlinskii<double, 10> pi;
@@ -37,8 +33,7 @@ prandtl_ishlinskii<double, 10> pi10() {
 template <class P>
 auto loop_with(const P& plant) {
     const pid<double> c{.kp = 2.0, .ki = 8000.0};
-    const pwm<double> r{.amplitude = 1.5e-6, .frequency = 100.0, .duty = 0.5};
-    return closed_loop(r, c, series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0}), plant);
+    return closed_loop(sloop_bench::paper_pwm(), c, sloop_bench::paper_drive(), plant);
 }
 
 constexpr horizon<double> h{.dt = 1e-5, .duration = 0.02};
@@ -56,15 +51,15 @@ void bench_loop(benchmark::State& state, const P& plant) {
     set_counters(state, h.steps());
 }
 
-void BM_loop_linear(benchmark::State& s) { bench_loop(s, table1()); }
+void BM_loop_linear(benchmark::State& s) { bench_loop(s, paper_plant()); }
 void BM_loop_bouc_wen(benchmark::State& s) {
-    bench_loop(s, hammerstein(bouc_wen_hysteresis<double>{.d = 1.0, .alpha = 0.35, .beta = 0.02, .gamma = 0.006}, table1()));
+    bench_loop(s, hammerstein(bouc_wen_hysteresis<double>{.d = 1.0, .alpha = 0.35, .beta = 0.02, .gamma = 0.006}, paper_plant()));
 }
-void BM_loop_pi10(benchmark::State& s) { bench_loop(s, hammerstein(pi10(), table1())); }
+void BM_loop_pi10(benchmark::State& s) { bench_loop(s, hammerstein(pi10(), paper_plant())); }
 void BM_loop_inverse_pi10_then_pi10(benchmark::State& s) {
     const auto pi = pi10();
     const auto inv = pi.inverse();
-    bench_loop(s, hammerstein(hysteresis_cascade<decltype(inv), decltype(pi)>{inv, pi, 0.0, 180.0}, table1()));
+    bench_loop(s, hammerstein(hysteresis_cascade<decltype(inv), decltype(pi)>{inv, pi, 0.0, 180.0}, paper_plant()));
 }
 
 template <class H>

@@ -12,7 +12,7 @@
 #include <Eigen/LU>
 
 #include "mp_reference.hpp"
-#include "paper_loop.hpp"
+#include "paper_fixture.hpp"
 
 namespace analysis_exact_ise_mpfr_test {  // the names of this file stay its own in a unity build
 
@@ -33,7 +33,8 @@ struct mp_loop {
 // ideal derivative (3 states, state jump at the step), tf > 0 the filter.
 mp_loop build(double kp_, double ki_, double kd_, double tf_) {
     const mp T = sloop_test::converter, kp = kp_, ki = ki_, kd = kd_, tf = tf_;
-    const mp a21 = mp(-1.9512e7), a22 = mp(-57018), b1 = mp(0.00591) * T, b2 = mp(-333.55) * T;
+    const auto p = sloop_test::paper_plant();  // the doubles the kernel reads
+    const mp a21 = mp(p.A(1, 0)), a22 = mp(p.A(1, 1)), b1 = mp(p.B(0)) * T, b2 = mp(p.B(1)) * T;
     mp_loop L;
     if (tf_ == 0.0) {
         // u (1 + kd b1) = kp e + ki z - kd (x2) ,  e = r - x1, d/dt x1 = x2 + b1 u
@@ -112,9 +113,10 @@ TEST_CASE("exact_ise of the paper's stiff loops matches a 256-bit computation", 
     // 1e-6 and 1e-8 s lost 1.5e-8 and 6.3e-6 (the filter state's command
     // (kp + kd/tf) e - (kd/tf) w rounded kp away when A was assembled, and the
     // eigen-decomposition of the stiff matrix lost the slow poles).
-    const gains cases[] = {{10.3147, 6.0e3, 2.4951, 0.0}, {10.3147, 6.0e3, 2.4951, 1e-5}, {2, 8, 5, 0.0},
-                           {2, 8, 5, 1e-5},           {10.3147, 6.0e3, 2.4951, 1e-7}, {2, 8, 5, 1e-6},
-                           {2, 8, 5, 1e-8},           {10.3147, 6.0e3, 2.4951, 1e-9}, {2, 8, 5, 1e-10}};
+    const double kp2 = sloop_test::table2_kp, ki2 = sloop_test::table2_ki, kd2 = sloop_test::table2_kd;
+    const gains cases[] = {{kp2, ki2, kd2, 0.0},  {kp2, ki2, kd2, 1e-5}, {2, 8, 5, 0.0},  {2, 8, 5, 1e-5},
+                           {kp2, ki2, kd2, 1e-7}, {2, 8, 5, 1e-6},       {2, 8, 5, 1e-8}, {kp2, ki2, kd2, 1e-9},
+                           {2, 8, 5, 1e-10}};
     for (const auto& g : cases) {
         step<double> s;
         s.amplitude = 1.5e-6;
@@ -126,7 +128,6 @@ TEST_CASE("exact_ise of the paper's stiff loops matches a 256-bit computation", 
             const double rel = std::abs(got - want) / want;
             INFO("gains " << g.kp << ' ' << g.ki << ' ' << g.kd << " tf " << g.tf << " T " << T << " got " << got
                           << " want " << want << " rel " << rel);
-            WARN("stiff-case relative error " << rel << " (kd " << g.kd << ", tf " << g.tf << ", T " << T << ")");
             // One-ulp changes of the inputs move these answers by at most 2e-13
             // (issue 14); measured at most 6e-11 (docs/analysis.md), so 1e-9,
             // the accuracy goal, holds with a margin for another CPU's rounding.

@@ -22,7 +22,7 @@
 #include <Eigen/LU>
 
 #include "mp_reference.hpp"
-#include "paper_loop.hpp"
+#include "paper_fixture.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -264,9 +264,9 @@ random_case make_case(std::mt19937_64& rng, int c) {
             for (int j = 0; j < 2; ++j) p.a[i][j] = pp.A(i, j);
         }
         const bool nominal = pick(2) == 0;
-        g.kp = (nominal ? 2.0 : 10.3147) * logu(0.8, 1.25);
-        g.ki = (nominal ? 8.0 : 6.0e3) * logu(0.8, 1.25);
-        g.kd = (nominal ? 5.0 : 2.4951) * logu(0.8, 1.25);
+        g.kp = (nominal ? 2.0 : sloop_test::table2_kp) * logu(0.8, 1.25);
+        g.ki = (nominal ? 8.0 : sloop_test::table2_ki) * logu(0.8, 1.25);
+        g.kd = (nominal ? 5.0 : sloop_test::table2_kd) * logu(0.8, 1.25);
         g.tf = pick(4) == 0 ? 0.0 : logu(1e-10, 1e-5);
         slow = nominal ? 0.3 : 2e-3;
     } else if (family == 1) {
@@ -486,21 +486,19 @@ TEST_CASE("exact_ise against an independent MPFR computation over random loops a
             ++edge_limited;
         else
             worst[rc.family] = std::max(worst[rc.family], err / o.want);
-        if (err <= tol * o.want + o.slack) {
-            CHECK(true);
-            continue;
-        }
+        if (err <= tol * o.want + o.slack) continue;
         ++conditioned;
         const double sens = ulp_sensitivity(rc, o.want);
         INFO("relative error " << err / o.want << ", one-ulp sensitivity of the truth " << sens);
         CHECK(err <= 10.0 * sens * o.want + o.slack);
     }
-    WARN("exact_ise property: " << cases << " stable cases (" << infinite << " +inf with a steady error, " << zero
-                                << " with a zero reference, " << edge_limited
-                                << " where an ulp of an edge moves the ISE by more than 1e-9); worst relative error normal "
-                                << worst[0] << ", stiff "
-                                << worst[1] << ", badly scaled " << worst[2] << "; " << conditioned
-                                << " beyond 1e-9 held to their one-ulp sensitivity");
+    // Measured 6.9e-15 and 2.2e-15 on the normal and badly scaled loops (and
+    // 7.9e-11 on the stiff ones): a margin of 100 for another CPU's rounding.
+    CHECK(worst[0] < 1e-12);
+    CHECK(worst[2] < 1e-12);
+    // the sweep reaches its special cases: a steady error and a zero reference
+    CHECK(infinite > 0);
+    CHECK(zero > 0);
     CHECK(cases > 200);
     CHECK(conditioned <= 3);  // ill-conditioned cases stay the exception
 }

@@ -8,7 +8,7 @@
 #include <sloop/loop/closed_loop.hpp>
 
 #include "float_edge_pwm.hpp"
-#include "paper_loop.hpp"
+#include "paper_fixture.hpp"
 
 #include <cmath>
 #include <limits>
@@ -121,7 +121,7 @@ TEST_CASE("exact_ise: modal sums and the Van Loan doubling agree on PWM", "[exac
     // The unbalanced doubling keeps about 1e-6 here; on the stiffest loops
     // (filtered derivative, poles to -9e9) it drifts to 1e-4, which is why
     // the modal form is the primary method (docs/analysis.md).
-    for (const auto& c : {make_pid(10.3147, 6.0e3, 2.4951, 0.0), make_pid(10.3147, 6.0e3, 0, 0)}) {
+    for (const auto& c : {sloop_test::table2_pid(), sloop_test::table2_pi()}) {
         const auto loop = closed_loop(r, c, gain<double>{sloop_test::converter}, sloop_test::paper_plant());
         const double m = exact_ise(loop, 0.02);
         const double v = exact_ise(loop, 0.02, vl);
@@ -141,7 +141,7 @@ TEST_CASE("exact_ise and the sampled kernel ise() converge as dt shrinks", "[exa
     for (double dt : {1e-6, 2.5e-7, 6.25e-8}) {
         const double sampled = ise(loop, horizon<double>{dt, T});
         const double err = std::abs(sampled - exact) / exact;
-        WARN("dt " << dt << ": sampled " << sampled << " exact " << exact << " rel " << err);
+        INFO("dt " << dt << ": sampled " << sampled << " exact " << exact << " rel " << err);
         CHECK(err < prev_err);  // first order in dt: each quartering of dt cuts the error
         prev_err = err;
     }
@@ -215,7 +215,7 @@ TEST_CASE("exact_ise and the sampled ise() agree on PWM as dt shrinks (no rail)"
     double prev = INFINITY;
     for (double dt : {1e-3, 2.5e-4, 6.25e-5}) {
         const double err = std::abs(ise(loop, horizon<double>{dt, T}) - exact) / exact;
-        WARN("pwm 3 Hz duty 0.1, dt " << dt << ": relative difference " << err);
+        INFO("pwm 3 Hz duty 0.1, dt " << dt << ": relative difference " << err);
         CHECK(err < 4.0 * dt);  // first order: 0.98 dt measured
         CHECK(err < prev);
         prev = err;

@@ -159,7 +159,7 @@ TEST_CASE("the special factors' counts agree with an independent root finder", "
 
 TEST_CASE("routh_hurwitz counts equal the truth by construction, at every scale", "[routh][property]") {
     std::mt19937_64 g(20240514);
-    int cases = 0, eps_cases = 0, aux_cases = 0, scaled_checks = 0, rounded_checks = 0;
+    int cases = 0, eps_cases = 0, aux_cases = 0;
     const auto& special = special_factors();
     while (cases < 400) {
         built b;
@@ -196,7 +196,6 @@ TEST_CASE("routh_hurwitz counts equal the truth by construction, at every scale"
             INFO("scale " << k);
             CHECK(rs.rhp == b.rhp);
             CHECK(rs.on_axis == b.axis);
-            ++scaled_checks;
         }
         // 1e+-200 rounds every coefficient (relative 1.1e-16): roots off the
         // axis cannot cross it (their real parts are >= 0.05 here, and the
@@ -216,15 +215,11 @@ TEST_CASE("routh_hurwitz counts equal the truth by construction, at every scale"
                 CHECK(rs.rhp == b.rhp);
                 CHECK(rs.on_axis == 0);
             }
-            ++rounded_checks;
         }
     }
     // the sweep reaches the special cases it is meant to test
     CHECK(eps_cases >= 40);
     CHECK(aux_cases >= 100);
-    WARN("routh property: " << cases << " polynomials (" << eps_cases << " epsilon, " << aux_cases
-                            << " zero-row cases), " << scaled_checks << " exact and " << rounded_checks
-                            << " rounded rescalings");
 }
 
 TEST_CASE("routh_hurwitz on stiff polynomials in double agrees with its roots", "[routh][property]") {

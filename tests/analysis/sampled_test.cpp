@@ -7,7 +7,7 @@
 #include <sloop/reference/references.hpp>
 #include <sloop/loop/simulate.hpp>
 
-#include "paper_loop.hpp"
+#include "paper_fixture.hpp"
 
 #include <cmath>
 #include <random>
@@ -23,7 +23,7 @@ TEST_CASE("iterating the sampled loop matrix reproduces simulate()", "[sampled]"
     r.frequency = 1000;
     state_space<double, 2, 1, 1> fed = sloop_test::paper_plant();
     fed.D << 1e-8;  // a feedthrough exercises y[k] = C x[k] + D v[k-1]
-    for (auto c : {make_pid(2, 8, 5e-3, 1e-4), make_pid(10.3147, 6.0e3, 0, 0), make_pid(1, 0, 1e-3, 0)}) {
+    for (auto c : {make_pid(2, 8, 5e-3, 1e-4), sloop_test::table2_pi(), make_pid(1, 0, 1e-3, 0)}) {
         for (auto dm : {derivative_on::error, derivative_on::measurement}) {
             c.derivative = dm;
             for (const auto& plant : {sloop_test::paper_plant(), fed}) {
@@ -52,8 +52,8 @@ TEST_CASE("sampled_stable agrees with the Jury test and with simulation", "[samp
     step<double> s;
     s.amplitude = 1.5e-6;
     for (double dt : {1e-5, 1e-6}) {
-        for (const auto& c : {make_pid(2, 8, 5, 1e-5), make_pid(10.3147, 6.0e3, 2.4951, 1e-5), make_pid(2, 8, 5e-3, 1e-4),
-                              make_pid(10.3147, 6.0e3, 0, 0), make_pid(2, 8, 5, 0)}) {
+        for (const auto& c : {make_pid(2, 8, 5, 1e-5), sloop_test::table2_pid(1e-5), make_pid(2, 8, 5e-3, 1e-4),
+                              sloop_test::table2_pi(), make_pid(2, 8, 5, 0)}) {
             const auto loop = closed_loop(s, c, gain<double>{sloop_test::converter}, sloop_test::paper_plant());
             const bool st = sampled_stable(loop, dt);
             CHECK(jury(sampled_characteristic_polynomial(loop, dt)).stable == st);
@@ -84,7 +84,7 @@ TEST_CASE("Jury on the sampled polynomial agrees next to the unit circle (issue 
         c.ki = std::pow(10.0, u(-3, 3));
         if (u(0, 1) < 0.5) {
             c.kd = std::pow(10.0, u(-7, -4));
-            c.tf = std::pow(10.0, u(-5, -3));
+            c.filter_time = std::pow(10.0, u(-5, -3));
         }
         const double dt = u(0, 1) < 0.5 ? 1e-6 : 1e-5;
         const auto loop = closed_loop(s, c, gain<double>{sloop_test::converter}, sloop_test::paper_plant());
@@ -93,7 +93,7 @@ TEST_CASE("Jury on the sampled polynomial agrees next to the unit circle (issue 
         ++in_band;
         const bool j = jury(sampled_characteristic_polynomial(loop, dt)).stable;
         agree += j;
-        INFO("kp " << c.kp << " ki " << c.ki << " kd " << c.kd << " tf " << c.tf << " dt " << dt << ": 1 - rho = " << 1 - rho);
+        INFO("kp " << c.kp << " ki " << c.ki << " kd " << c.kd << " tf " << c.filter_time << " dt " << dt << ": 1 - rho = " << 1 - rho);
         if (1 - rho >= 1e-8) CHECK(j);
     }
     CHECK(in_band == 240);

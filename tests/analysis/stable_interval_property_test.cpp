@@ -225,7 +225,7 @@ void random_sweeps(unsigned long long seed, int loops, bool stiff, sweep_stats& 
         k.ki = r.u(0, 1) < 0.7 ? std::pow(10.0, r.u(-1, 3)) : 0.0;
         const int dk = r.i(0, 2);  // none, filtered, ideal (filtered when D != 0)
         if (dk >= 1) k.kd = std::pow(10.0, r.u(-5, -1));
-        if (dk == 1 || (dk == 2 && with_d)) k.tf = std::pow(10.0, r.u(-7, -2));
+        if (dk == 1 || (dk == 2 && with_d)) k.filter_time = std::pow(10.0, r.u(-7, -2));
         k.derivative = r.u(0, 1) < 0.5 ? derivative_on::error : derivative_on::measurement;
         const auto loop = closed_loop(s, k, p);
         const std::string what = std::string(stiff ? "stiff" : "normal") + " plant, " + std::to_string(Nx) +
@@ -252,7 +252,7 @@ TEST_CASE("stable_interval on stiff loops of the kind issue 14 reports", "[inter
         k.kp = 1;
         k.ki = 10;
         k.kd = 1e-3;
-        k.tf = 1e-8;
+        k.filter_time = 1e-8;
         k.derivative = derivative_on::measurement;
         const auto loop = closed_loop(s, k, p);
         const auto kp = stable_interval(loop, &pid<double>::kp);
@@ -303,11 +303,5 @@ TEST_CASE("stable_interval matches eigenvalue sweeps on random normal and stiff 
         CHECK(st->points > 4 * st->unclear);
         CHECK(st->bounds >= 40);
     }
-    for (const auto* st : {&normal, &stiff})
-        WARN("stable_interval property, " << (st == &normal ? "normal" : "stiff") << ": " << st->sweeps << " sweeps ("
-                                          << st->improper << " improper), " << st->wrong_sets << " wrong sets, "
-                                          << st->points << " points (" << st->wrong_points << " wrong, " << st->unclear
-                                          << " unclear), " << st->bounds << " bounds (" << st->wrong_bounds
-                                          << " wrong), worst bound error " << st->worst_bound);
 }
 }  // namespace analysis_stable_interval_property_test

@@ -8,7 +8,7 @@
 #include <sloop/loop/closed_loop.hpp>
 #include <sloop/reference/references.hpp>
 
-#include "paper_loop.hpp"
+#include "paper_fixture.hpp"
 
 #include <limits>
 #include <string>
@@ -30,7 +30,7 @@ bool in_set(const stable_gain_set& s, double g) {
 
 TEST_CASE("stable intervals of kp, ki, kd match an eigenvalue sweep", "[interval]") {
     step<double> s;
-    for (const auto& c : {make_pid(10.3147, 6.0e3, 2.4951, 0.0), make_pid(2, 8, 5, 0.0), make_pid(10.3147, 6.0e3, 2.4951, 1e-5),
+    for (const auto& c : {sloop_test::table2_pid(), make_pid(2, 8, 5, 0.0), sloop_test::table2_pid(1e-5),
                           make_pid(2, 8, 5, 1e-5)}) {
         const auto loop = closed_loop(s, c, gain<double>{sloop_test::converter}, sloop_test::paper_plant());
         for (auto g : {&pid<double>::kp, &pid<double>::ki, &pid<double>::kd}) {
@@ -120,7 +120,7 @@ TEST_CASE("stable_interval checks its gain and says when no gain is stable (issu
     CHECK_THROWS_AS(stable_interval(improper, &pid<double>::kd), std::domain_error);
     CHECK_NOTHROW(stable_interval(improper, &pid<double>::kp));
     auto filtered = improper;
-    filtered.controller.tf = 1e-5;
+    filtered.controller.filter_time = 1e-5;
     CHECK_NOTHROW(stable_interval(filtered, &pid<double>::kd));
 }
 }  // namespace analysis_stable_interval_test

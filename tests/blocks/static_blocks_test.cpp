@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "paper_fixture.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -12,14 +14,14 @@ using namespace sloop;
 using v1 = vector<double, 1>;
 
 TEST_CASE("series of the paper's converter and amplifier limit", "[blocks]") {
-    const auto drive = series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0});
-    CHECK(drive(v1::Constant(1e-6))(0) == Approx(6.173));
+    const auto drive = sloop_test::paper_drive();
+    CHECK(drive(v1::Constant(1e-6))(0) == Approx(6.173));  // 1 um through the converter: 6.173 V
     CHECK(drive(v1::Constant(1e-3))(0) == 180.0);
     CHECK(drive(v1::Constant(-1e-6))(0) == 0.0);
     const auto lim = drive.input_limits();
     // the command range that reaches the plant unclipped, in metres
     CHECK(lim.lower(0) == 0.0);
-    CHECK(lim.upper(0) == Approx(180.0 / 6.173e6));
+    CHECK(lim.upper(0) == Approx(180.0 / sloop_test::converter));
 }
 
 TEST_CASE("a negative gain swaps the pulled-back limits", "[blocks]") {

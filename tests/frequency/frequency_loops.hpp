@@ -11,7 +11,7 @@
 
 #include <complex>
 
-#include "../analysis/paper_loop.hpp"
+#include "paper_fixture.hpp"
 
 namespace frequency_test {
 

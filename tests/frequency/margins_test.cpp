@@ -7,7 +7,7 @@
 #include <sloop/reference/references.hpp>
 #include <sloop/loop/small_signal.hpp>
 
-#include "../analysis/paper_loop.hpp"
+#include "paper_fixture.hpp"
 #include "frequency_loops.hpp"
 
 #include <catch2/catch.hpp>
@@ -216,7 +216,7 @@ TEST_CASE("the sampled margins converge to the continuous ones as dt shrinks", "
 
 TEST_CASE("the paper's loop: crossovers satisfy |L| = 1 and arg L = -180 on the stiff plant", "[frequency]") {
     const auto plant = sloop_test::paper_plant();
-    for (const auto& c : {make(10.3147, 6.0e3), make(10.3147, 6.0e3, 2.4951e-5, 1e-6), make(2.0, 8.0, 5e-5, 1e-6)}) {
+    for (const auto& c : {sloop_test::table2_pi(), sloop_test::table2_pi(2.4951e-5, 1e-6), make(2.0, 8.0, 5e-5, 1e-6)}) {
         const auto l = loop_of(plant, c, sloop_test::converter);
         for (double dt : {0.0, 1e-5, 1e-6}) {
             const auto m = dt == 0.0 ? margins(l) : margins(l, dt);
@@ -238,7 +238,7 @@ TEST_CASE("the paper's loop: crossovers satisfy |L| = 1 and arg L = -180 on the 
     }
     // The Table 2 gains, ideal derivative: |L| -> kd * 6.173e6 * 0.00591 = 9.1e4
     // at high frequency, so |L| never falls to 1: no gain crossover at all.
-    const auto ideal = margins(loop_of(plant, make(10.3147, 6.0e3, 2.4951, 0.0), sloop_test::converter));
+    const auto ideal = margins(loop_of(plant, sloop_test::table2_pid(), sloop_test::converter));
     CHECK_FALSE(ideal.has_phase_margin);
     CHECK(ideal.phase_margin == std::numeric_limits<double>::infinity());
 }
@@ -332,7 +332,7 @@ TEST_CASE("a loop with every gain zero: no crossover, Ms = 1, no NaN", "[frequen
 
 TEST_CASE("a saturating drive is analysed through small_signal_loop", "[frequency]") {
     const auto plant = sloop_test::paper_plant();
-    const pid<double> c = make(10.3147, 6.0e3);
+    const pid<double> c = sloop_test::table2_pi();
     const auto sat = closed_loop(step<double>{1e-6}, c,
                                  series(gain<double>{sloop_test::converter}, saturation<double>{0.0, 180.0}), plant);
     const auto lin = loop_of(plant, c, sloop_test::converter);

@@ -11,7 +11,7 @@
 
 #include <sloop/frequency/margins.hpp>
 
-#include "../analysis/paper_loop.hpp"
+#include "paper_fixture.hpp"
 #include "frequency_loops.hpp"
 
 #include <catch2/catch.hpp>
@@ -59,9 +59,9 @@ auto paper(const pid<double>& c) {
 
 TEST_CASE("margins agree with Octave's margin on the paper's loops", "[frequency][octave]") {
     const double nan = std::nan("");
-    check_against("paper PI, continuous", paper(make(10.3147, 6.0e3)), 0.0,
+    check_against("paper PI, continuous", paper(sloop_test::table2_pi()), 0.0,
                   {inf, 98.536153868674973, nan, 372013.91569295136});
-    check_against("tuned scenario B, 100 kHz", paper(make(4.5599, 2.0e4, 0.0, 5e-5)), 1e-5,
+    check_against("tuned scenario B, 100 kHz", paper(sloop_test::scenario_b_tuned_pid()), 1e-5,
                   {1.2617812820483059, 51.018965736798322, 314159.26535897929, 176739.37549500924});
 }
 
@@ -76,7 +76,7 @@ TEST_CASE("on two 1 MHz loops Octave's margin misses a gain crossover that its f
         double gm, wpc, pm_freqresp;
     };
     const case_ cases[] = {
-        {"paper PI, 1 MHz", make(10.3147, 6.0e3), 5.3177963735247555, 3141592.6535897935, 87.670460846157525},
+        {"paper PI, 1 MHz", sloop_test::table2_pi(), 5.3177963735247555, 3141592.6535897935, 87.670460846157525},
         {"paper PID, 1 MHz", make(2.0, 8.0e3, 1e-6, 5e-5), 27.202831132990863, 3141592.6535897935, 134.0061616775038},
     };
     for (const auto& k : cases) {

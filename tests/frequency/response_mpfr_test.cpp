@@ -4,7 +4,7 @@
 #include <sloop/frequency/response.hpp>
 
 #include "mp_reference.hpp"
-#include "../analysis/paper_loop.hpp"
+#include "paper_fixture.hpp"
 
 #include <catch2/catch.hpp>
 

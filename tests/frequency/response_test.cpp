@@ -10,7 +10,7 @@
 #include <sloop/frequency/bode_csv.hpp>
 #include <sloop/reference/references.hpp>
 
-#include "../analysis/paper_loop.hpp"
+#include "paper_fixture.hpp"
 #include "frequency_loops.hpp"
 
 #include <catch2/catch.hpp>
@@ -55,7 +55,7 @@ TEST_CASE("controller_transfer: continuous closed form, ideal and filtered deriv
 // integrator's start-up offset is a constant and drops out of differences).
 TEST_CASE("the sampled PID transfer is what pid::step computes", "[frequency]") {
     double worst = 0.0;
-    for (const auto& c : {make(10.3147, 6.0e3, 2.4951e-3, 0.0), make(2, 8, 5e-3, 1e-4), make(1.5, 40.0, 0.0, 0.0),
+    for (const auto& c : {sloop_test::table2_pi(2.4951e-3, 0.0), make(2, 8, 5e-3, 1e-4), make(1.5, 40.0, 0.0, 0.0),
                           make(0.0, 0.0, 1e-3, 3e-5)}) {
         for (double dt : {1e-5, 1e-4}) {
             for (double frac : {0.003, 0.1, 0.5, 0.97, 1.0}) {

@@ -91,7 +91,7 @@ struct generator {
         c.kp = chance(0.15) ? 0.0 : uniform(-2.0, 10.0);
         c.ki = chance(0.3) ? 0.0 : uniform(0.0, 20.0);
         c.kd = chance(0.4) ? 0.0 : uniform(0.0, 1.0);
-        c.tf = chance(0.2) ? 0.0 : uniform(0.01, 0.1);
+        c.filter_time = chance(0.2) ? 0.0 : uniform(0.01, 0.1);
         c.windup = static_cast<anti_windup>(pick(3));
         c.derivative = chance(0.5) ? derivative_on::error : derivative_on::measurement;
         c.tracking_time = chance(0.5) ? 0.0 : uniform(0.01, 1.0);
@@ -118,8 +118,7 @@ struct generator {
 void check_cost(double j) {
     INFO("cost " << j);
     CHECK_FALSE(std::isnan(j));
-    CHECK(j >= 0.0);
-    if (std::isinf(j)) CHECK(j > 0.0);
+    CHECK(j >= 0.0);  // -inf included
 }
 
 // A trace holds finite samples only; diverged means it stopped early.
@@ -167,7 +166,7 @@ TEST_CASE("random loops in their domain: finite and non-negative, or +inf; never
         const double k = g.chance(0.2) ? g.uniform(-3.0, 3.0) : 1.0;
         const horizon<double> h{.dt = g.chance(0.5) ? 1e-3 : 5e-3, .duration = T};
         INFO("trial " << trial << " live " << live << " kp " << c.kp << " ki " << c.ki << " kd " << c.kd << " tf "
-                      << c.tf << " k " << k << " A\n" << pl.A << "\nC " << pl.C << " D " << pl.D);
+                      << c.filter_time << " k " << k << " A\n" << pl.A << "\nC " << pl.C << " D " << pl.D);
         const auto s = closed_loop(g.step_reference(), c, gain<double>{k}, pl);
         const auto p = closed_loop(g.pwm_reference(), c, gain<double>{k}, pl);
         const auto rail = closed_loop(s.reference, c, series(gain<double>{k}, saturation<double>{-1.0, 1.0}), pl);
@@ -237,13 +236,13 @@ TEST_CASE("exact and sampled ISE agree on stable linear loops at first order in 
         int live = 0;
         const plant_t pl = g.plant(live);
         pid<double> c = g.controller();
-        if (c.tf == 0.0) c.tf = 0.05;
+        if (c.filter_time == 0.0) c.filter_time = 0.05;
         step<double> r = g.step_reference();
         // A feedthrough closes an algebraic loop that the sampled loop breaks
         // with a one-sample delay (u_k depends on u_{k-1} through D): not an
         // O(dt) difference, so it is left to the never-NaN test.
         if (pl.D(0, 0) != 0.0) continue;
-        double abscissa = 0.0, omega = 1.0 / c.tf, zeta = 1.0;
+        double abscissa = 0.0, omega = 1.0 / c.filter_time, zeta = 1.0;
         try {
             const auto poles = closed_loop_poles(closed_loop(r, c, gain<double>{1.0}, pl));
             abscissa = poles.abscissa();
@@ -297,9 +296,9 @@ TEST_CASE("random parameters outside their domain throw std::invalid_argument na
         {"pid: kp = nan", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.kp = k_nan; }},
         {"pid: ki = -inf", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.ki = -k_inf; }},
         {"pid: kd = nan", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.kd = k_nan; }},
-        {"pid: tf = -", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.tf = -1e-6; }},
-        {"pid: tf = nan", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.tf = k_nan; }},
-        {"pid: tf = inf", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.tf = k_inf; }},
+        {"pid: filter_time = -", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.filter_time = -1e-6; }},
+        {"pid: filter_time = nan", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.filter_time = k_nan; }},
+        {"pid: filter_time = inf", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.filter_time = k_inf; }},
         {"pid: tracking_time = nan", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.tracking_time = k_nan; }},
         {"pid: tracking_time = -", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.tracking_time = -0.5; }},
         {"pid: windup = 7", [](auto& c, auto&, auto&, auto&, auto&, auto&) { c.windup = static_cast<anti_windup>(7); }},

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "alloc_counter.hpp"
+#include "paper_fixture.hpp"
 
 namespace noalloc_ise_noalloc_test {  // the names of this file stay its own in a unity build
 
@@ -12,20 +13,10 @@ using namespace sloop;
 
 namespace {
 auto paper_loop() {
-    state_space<double, 2, 1, 1> piezo;
-    piezo.A << 0, 1, -1.9512e7, -57018;
-    piezo.B << 0.00591, -333.55;
-    piezo.C << 1, 0;
-    pid<double> c;
-    c.kp = 10.3147;
-    c.ki = 6.0e3;
-    c.kd = 2.4951e-5;
-    c.tf = 1e-5;
-    pwm<double> r;
-    r.amplitude = 1.5e-6;
-    r.frequency = 100.0;
+    pwm<double> r = sloop_test::paper_pwm();
     r.duty_sequence = {0.2, 0.5, 0.8};
-    return closed_loop(r, c, series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0}), piezo);
+    const pid<double> c = sloop_test::make_pid(sloop_test::table2_kp, sloop_test::table2_ki, 2.4951e-5, 1e-5);
+    return closed_loop(r, c, sloop_test::paper_drive(), sloop_test::paper_plant());
 }
 
 struct malloc_guard {
@@ -56,8 +47,11 @@ TEST_CASE("ise, iae and itae allocate nothing", "[noalloc]") {
         t = itae(loop, h);
     }
     CHECK(sloop_test::allocations() == before);
+    // The three sums ran: Cauchy-Schwarz bounds the IAE by the ISE,
+    // (sum |e| dt)^2 <= (n dt) sum e^2 dt, and t <= T bounds the ITAE.
     CHECK(j > 0);
-    CHECK(a > 0);
+    CHECK(a * a <= h.duration * j * (1 + 1e-12));
+    CHECK(t <= h.duration * a * (1 + 1e-12));
     CHECK(t > 0);
 }
 
@@ -72,7 +66,9 @@ TEST_CASE("run with an observer allocates nothing", "[noalloc]") {
         });
     }
     CHECK(sloop_test::allocations() == before);
-    CHECK(peak <= 180.0);
-    CHECK(peak > 0.0);
+    CHECK(peak <= sloop_test::drive_upper);
+    // at least the first sample's drive, by hand: T e (kp + kd / (tf + dt)), e = 1.5 um
+    const auto& c = loop.controller;
+    CHECK(peak >= sloop_test::converter * 1.5e-6 * (c.kp + c.kd / (c.filter_time + 1e-6)) * (1 - 1e-12));
 }
 }  // namespace noalloc_ise_noalloc_test

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 #include <mp_reference.hpp>
+#include <paper_fixture.hpp>
 
 #include <cmath>
 #include <limits>
@@ -12,15 +13,7 @@ namespace sim_discretize_test {  // the names of this file stay its own in a uni
 
 using namespace sloop;
 
-namespace {
-state_space<double, 2, 1, 1> piezo() {
-    state_space<double, 2, 1, 1> p;
-    p.A << 0, 1, -1.9512e7, -57018;
-    p.B << 0.00591, -333.55;
-    p.C << 1, 0;
-    return p;
-}
-}  // namespace
+using sloop_test::paper_plant;
 
 TEST_CASE("zoh of a first-order lag is the textbook recursion", "[zoh]") {
     state_space<double, 1, 1, 1> p;
@@ -36,7 +29,7 @@ TEST_CASE("zoh of a first-order lag is the textbook recursion", "[zoh]") {
 
 TEST_CASE("zoh of the paper's plant against a 256-bit reference", "[zoh][stiff]") {
     sloop_test::use_mp_precision();
-    const auto p = piezo();
+    const auto p = paper_plant();
     for (double dt : {1e-6, 1e-5}) {
         const auto d = zoh(p, dt);
         sloop_test::mp_matrix m = sloop_test::mp_matrix::Zero(3, 3);
@@ -56,7 +49,7 @@ TEST_CASE("zoh of the paper's plant at long sample times, where Ad has decayed",
     // errors 4e-9 and 100 %. One-ulp changes of the input move them by at
     // most 3e-14 and 2e-13 (measured at 256 bits); allowance 1e-12.
     sloop_test::use_mp_precision();
-    const auto p = piezo();
+    const auto p = paper_plant();
     for (double dt : {0.1, 1.05}) {
         const auto d = zoh(p, dt);
         sloop_test::mp_matrix m = sloop_test::mp_matrix::Zero(3, 3);
@@ -70,7 +63,7 @@ TEST_CASE("zoh of the paper's plant at long sample times, where Ad has decayed",
 }
 
 TEST_CASE("zoh keeps the DC gain of a stable plant", "[zoh]") {
-    const auto p = piezo();
+    const auto p = paper_plant();
     const auto d = zoh(p, 1e-6);
     const double dc_c = (-p.C * p.A.inverse() * p.B)(0, 0);
     const double dc_d = (d.C * (matrix<double, 2, 2>::Identity() - d.A).inverse() * d.B)(0, 0);
@@ -94,7 +87,7 @@ TEST_CASE("tustin of a first-order lag is the bilinear recursion", "[tustin]") {
 }
 
 TEST_CASE("discretization rejects bad sample times and singular Tustin", "[errors]") {
-    const auto p = piezo();
+    const auto p = paper_plant();
     CHECK_THROWS_WITH(zoh(p, 0.0), Catch::Contains("sample time"));
     CHECK_THROWS_AS(zoh(p, -1e-6), std::invalid_argument);
     CHECK_THROWS_AS(zoh(p, std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);

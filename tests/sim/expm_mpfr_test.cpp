@@ -299,9 +299,11 @@ void sweep_expm(family f, int cases, std::uint64_t seed) {
         INFO(name(f) << " case " << c << ", a =\n" << a);
         compare(expm(a), ref, sens, t, allowed_ratio);
     }
-    WARN("expm " << N << "x" << N << " " << name(f) << ": " << t.cases << " cases, max entrywise relative error "
+    // The sweep's summary (docs/loop.md's table): printed with the assertion under -s.
+    INFO("expm " << N << "x" << N << " " << name(f) << ": " << t.cases << " cases, max entrywise relative error "
                  << t.entrywise << ", max error / norm " << t.normwise << ", max one-ulp sensitivity "
                  << t.sensitivity << ", max error / (sensitivity + eps) " << t.ratio);
+    CHECK(t.ratio <= allowed_ratio);
 }
 
 // zoh: Ad and Bd are blocks of exp([A B; 0 0] dt); the reference takes the
@@ -329,9 +331,10 @@ void sweep_zoh(family f, int cases, std::uint64_t seed) {
         got.template bottomLeftCorner<1, Nx>().setZero();
         compare(got, ref, sens, t, allowed_ratio);
     }
-    WARN("zoh Nx = " << Nx << " " << name(f) << ": " << t.cases << " cases, max entrywise relative error "
+    INFO("zoh Nx = " << Nx << " " << name(f) << ": " << t.cases << " cases, max entrywise relative error "
                      << t.entrywise << ", max error / norm " << t.normwise << ", max error / (sensitivity + eps) "
                      << t.ratio);
+    CHECK(t.ratio <= allowed_ratio);
 }
 
 constexpr family families[] = {family::normal, family::stiff, family::badly_scaled, family::decayed};

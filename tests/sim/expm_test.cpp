@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 #include <mp_reference.hpp>
+#include <paper_fixture.hpp>
 
 #include <cmath>
 #include <limits>
@@ -74,8 +75,7 @@ TEST_CASE("expm of a diagonalizable matrix follows its eigenvalues", "[expm]") {
 
 TEST_CASE("expm on the paper's stiff plant against a 256-bit reference", "[expm][stiff]") {
     sloop_test::use_mp_precision();
-    matrix<double, 2, 2> a;
-    a << 0, 1, -1.9512e7, -57018;  // poles -344 and -56674 rad/s
+    const matrix<double, 2, 2> a = sloop_test::paper_plant().A;  // poles -344 and -56674 rad/s
     for (double dt : {1e-7, 1e-6, 1e-5, 1e-4, 1e-3}) {
         const matrix<double, 2, 2> m = a * dt;
         const auto got = expm(m);
@@ -247,8 +247,8 @@ TEST_CASE("expm of a dynamic-size matrix (fixed maximum) agrees with the fixed-s
     }
     CHECK(compared == 40);
     // and a 2x2 inside the same 34x34 maximum
-    matrix<double, 2, 2> s;
-    s << 0, 1, -1.9512e7 * 1e-4, -57018 * 1e-4;
+    matrix<double, 2, 2> s = sloop_test::paper_plant().A;
+    s.row(1) *= 1e-4;
     const dyn ds = expm(dyn(s));
     CHECK(max_rel_error(ds, mp_expm(to_mp(s))) < 1e-13);
     CHECK_THROWS_AS(expm(dyn(2, 3)), std::invalid_argument);

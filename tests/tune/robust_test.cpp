@@ -18,7 +18,7 @@
 #include <sloop/tune/robust.hpp>
 #include <sloop/tune/tune.hpp>
 
-#include "../analysis/paper_loop.hpp"
+#include "paper_fixture.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -29,17 +29,13 @@ namespace tune_robust_test {  // the names of this file stay its own in a unity 
 
 using namespace sloop;
 
-constexpr double dt = 1e-5;
+constexpr double dt = sloop_test::scenario_b_horizon.dt;  // 100 kHz
 
-auto scenario_b() {
-    const pid<double> c{.kp = 2.0, .ki = 8.0, .kd = 0.0, .tf = 5e-5, .windup = anti_windup::clamping};
-    return closed_loop(pwm<double>{.amplitude = 1.5e-6, .frequency = 100.0, .duty = 0.5}, c,
-                       series(gain<double>{sloop_test::converter}, saturation<double>{0.0, 180.0}),
-                       sloop_test::paper_plant());
-}
+// Scenario B without the derivative term.
+auto scenario_b() { return sloop_test::scenario_b_loop(sloop_test::scenario_b_pid(2.0, 8.0, 0.0)); }
 
-const horizon<double> h{.dt = dt, .duration = 0.02};
-const vector<double, 3> lo(0, 0, 0), hi(20, 2e4, 1e-3);
+const horizon<double> h = sloop_test::scenario_b_horizon;
+const vector<double, 3> lo = sloop_test::scenario_b_lower, hi = sloop_test::scenario_b_upper;
 
 TEST_CASE("robust tuning: max_sensitivity bounds Ms of the tuned sampled loop", "[tune][robust]") {
     const auto loop = scenario_b();
