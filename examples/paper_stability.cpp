@@ -36,7 +36,7 @@ pid<double> gains(double kp, double ki, double kd, double tf) {
     c.kp = kp;
     c.ki = ki;
     c.kd = kd;
-    c.tf = tf;
+    c.filter_time = tf;
     return c;
 }
 
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
         print_interval("kd", stable_interval(loop, &pid<double>::kd));
         for (double tf : {0.0, 1e-6, 1e-5, 1e-4}) {
             auto c = g.c;
-            c.tf = tf;
+            c.filter_time = tf;
             const auto l = loop.with_controller(c);
             std::printf("  sampled, tf = %g s: 100 kHz %s (radius %.6f), 1 MHz %s (radius %.6f)\n", tf,
                         sampled_stable(l, 1e-5) ? "stable" : "UNSTABLE", sampled_spectral_radius(l, 1e-5),
@@ -109,8 +109,8 @@ int main(int argc, char** argv) {
             double found = -1;
             for (int k = 0; k <= 80 && found < 0; ++k) {
                 auto c = g.c;
-                c.tf = 1e-8 * std::pow(10.0, k / 16.0);
-                if (sampled_stable(loop.with_controller(c), dt)) found = c.tf;
+                c.filter_time = 1e-8 * std::pow(10.0, k / 16.0);
+                if (sampled_stable(loop.with_controller(c), dt)) found = c.filter_time;
             }
             std::printf("  smallest stable tf on a 16-per-decade grid at dt = %g s: %g s\n", dt, found);
         }

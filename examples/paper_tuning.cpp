@@ -34,7 +34,7 @@ pid<double> gains(double kp, double ki, double kd, double tf) {
     c.kp = kp;
     c.ki = ki;
     c.kd = kd;
-    c.tf = tf;
+    c.filter_time = tf;
     c.windup = anti_windup::clamping;
     return c;
 }
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     const Eigen::Vector3d lo_a(0.1, 1.0, 0.1), hi_a(20.0, 1e4, 5.0);  // contain nominal and paper gains
     const auto exact = value_only([&](const auto& l) { return exact_ise(l, horizon_a); });
     const auto ta_nm = tune(loop_a, exact, nelder_mead{}, lo_a, hi_a);
-    const auto ta_bf = tune(loop_a, exact, bfgs{.gradient = gradient_source::finite_differences}, lo_a, hi_a);
+    const auto ta_bf = tune(loop_a, exact, finite_difference_bfgs{}, lo_a, hi_a);
 
     std::printf("Scenario A: continuous loop, ideal PID, exact ISE of the 100 Hz 1.5 um PWM over %.0f ms\n",
                 horizon_a * 1e3);

@@ -26,7 +26,7 @@ static void rosen5_nelder_mead(benchmark::State& s) { minimize_with<rosen5>(s, n
 static void rosen5_nelder_mead_adaptive(benchmark::State& s) { minimize_with<rosen5>(s, nelder_mead{.adaptive = true}); }
 static void rosen5_bfgs(benchmark::State& s) { minimize_with<rosen5>(s, bfgs{}); }
 static void beale_bfgs_finite_differences(benchmark::State& s) {
-    minimize_with<test_problems::beale>(s, bfgs{.gradient = gradient_source::finite_differences});
+    minimize_with<test_problems::beale>(s, finite_difference_bfgs{});
 }
 BENCHMARK(rosen2_nelder_mead);
 BENCHMARK(rosen2_bfgs);

@@ -45,7 +45,7 @@ inline sloop::pid<double> controller(const gains& g, double tf = 0.0) {
     c.kp = g.kp;
     c.ki = g.ki;
     c.kd = g.kd;
-    c.tf = tf;
+    c.filter_time = tf;
     return c;
 }
 

@@ -61,7 +61,7 @@ inline std::vector<double> col(const Eigen::VectorXd& v) { return {v.data(), v.d
 
 // Scenario B's controller: the gains with a derivative filter and clamping.
 inline sloop::pid<double> sampled_pid(double kp, double ki, double kd, double tf) {
-    return sloop::pid<double>{.kp = kp, .ki = ki, .kd = kd, .tf = tf, .windup = sloop::anti_windup::clamping};
+    return sloop::pid<double>{.kp = kp, .ki = ki, .kd = kd, .filter_time = tf, .windup = sloop::anti_windup::clamping};
 }
 
 template <class Trace>

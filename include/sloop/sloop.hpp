@@ -20,7 +20,7 @@
 #include <sloop/io/trace_csv.hpp>
 #include <sloop/core/dual.hpp>
 #include <sloop/loop/linear_loop.hpp>
-#include <sloop/loop/linear_sampled_loop.hpp>
+#include <sloop/loop/sampled_closed_loop.hpp>
 #include <sloop/cost/exact_ise.hpp>
 #include <sloop/analysis/polynomial.hpp>
 #include <sloop/analysis/characteristic_polynomial.hpp>
@@ -58,10 +58,12 @@
 #include <sloop/hysteresis/grey_box_fit.hpp>
 #include <sloop/sim/response.hpp>
 #include <sloop/ident/data.hpp>
+#include <sloop/ident/subspace_options.hpp>
+#include <sloop/ident/subspace_projection.hpp>
 #include <sloop/ident/subspace.hpp>
 #include <sloop/ident/n4sid.hpp>
 #include <sloop/ident/moesp.hpp>
-#include <sloop/ident/bd_x0.hpp>
+#include <sloop/ident/fit_input_matrices.hpp>
 #include <sloop/ident/order.hpp>
 #include <sloop/ident/fit.hpp>
 #include <sloop/ident/arx.hpp>

@@ -8,7 +8,7 @@ int main() {
     piezo.C << 1, 0;
     piezo.D << 0;
     pid<double> c;
-    c.kp = 10.3147; c.ki = 6.0e3; c.kd = 0.0; c.tf = 1e-5;
+    c.kp = 10.3147; c.ki = 6.0e3; c.kd = 0.0; c.filter_time = 1e-5;
     pwm<double> r;
     r.amplitude = 1.5e-6; r.frequency = 100.0; r.duty = 0.5;
     const auto drive = series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0});

@@ -32,21 +32,21 @@ TEST_CASE("proportional and integral parts follow forward Euler", "[pid]") {
 TEST_CASE("the filtered derivative decays geometrically, and to kd/tf e^-t/tf as dt shrinks", "[pid]") {
     pid<double> c;
     c.kd = 0.7;
-    c.tf = 0.05;
+    c.filter_time = 0.05;
     for (double dt : {1e-3, 1e-4, 1e-5}) {
         auto st = c.initial_state();
-        const double ratio = c.tf / (c.tf + dt);
+        const double ratio = c.filter_time / (c.filter_time + dt);
         double worst = 0;
         const int n = static_cast<int>(std::lround(0.2 / dt));
         for (int k = 0; k < n; ++k) {
             const double u = c.step(st, s(1.0), s(0.0), dt, free_range)(0);
             // backward Euler of tf d' + d = kd e' for a unit step at t = 0
-            CHECK(u == Approx(c.kd / (c.tf + dt) * std::pow(ratio, k)).epsilon(1e-10));
+            CHECK(u == Approx(c.kd / (c.filter_time + dt) * std::pow(ratio, k)).epsilon(1e-10));
             const double t = k * dt;
-            worst = std::max(worst, std::abs(u - c.kd / c.tf * std::exp(-t / c.tf)));
+            worst = std::max(worst, std::abs(u - c.kd / c.filter_time * std::exp(-t / c.filter_time)));
         }
         INFO("dt = " << dt << " worst deviation from the continuous filter " << worst);
-        CHECK(worst < 1.2 * (c.kd / c.tf) * dt / c.tf);  // first order in dt/tf
+        CHECK(worst < 1.2 * (c.kd / c.filter_time) * dt / c.filter_time);  // first order in dt/tf
     }
 }
 
@@ -110,10 +110,10 @@ TEST_CASE("pid runs on float and keeps its parameters through cast", "[pid]") {
     c.kp = 1.5;
     c.ki = 2.5;
     c.kd = 0.25;
-    c.tf = 0.125;
+    c.filter_time = 0.125;
     const pid<float> f = c.cast<float>();
     CHECK(f.kp == 1.5f);
-    CHECK(f.tf == 0.125f);
+    CHECK(f.filter_time == 0.125f);
     auto st = f.initial_state();
     const float u = f.step(st, vector<float, 1>::Constant(1.0f), vector<float, 1>::Zero(), 0.125f, {})(0);
     CHECK(u == Approx(1.5 + 0.25 / 0.25));
@@ -122,14 +122,14 @@ TEST_CASE("pid runs on float and keeps its parameters through cast", "[pid]") {
 TEST_CASE("pid validates every parameter once, with a message naming it", "[pid][errors]") {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
-    const pid<double> good{.kp = 1.0, .ki = 2.0, .kd = 0.5, .tf = 1e-3};
+    const pid<double> good{.kp = 1.0, .ki = 2.0, .kd = 0.5, .filter_time = 1e-3};
     CHECK_NOTHROW(good.validate());
     CHECK_NOTHROW(pid<double>{.kp = -3.0, .ki = -1.0, .kd = -0.1}.validate());  // negative gains are legal
     // The issue's cases: each used to give a finite cost.
     auto c = good;
-    c.tf = -1e-6;
+    c.filter_time = -1e-6;
     CHECK_THROWS_WITH(c.validate(),
-                      "pid: tf = -1e-06, expected a finite value >= 0 (the derivative filter time constant)");
+                      "pid: filter_time = -1e-06, expected a finite value >= 0 (the derivative filter time constant)");
     c = good;
     c.tracking_time = nan;
     CHECK_THROWS_WITH(c.validate(), Catch::StartsWith("pid: tracking_time = nan, expected a finite value >= 0"));
@@ -150,15 +150,15 @@ TEST_CASE("pid validates every parameter once, with a message naming it", "[pid]
     c.kd = nan;
     CHECK_THROWS_WITH(c.validate(), Catch::StartsWith("pid: kd = nan"));
     c = good;
-    c.tf = inf;
+    c.filter_time = inf;
     CHECK_THROWS_AS(c.validate(), std::invalid_argument);
     c = good;
     c.tracking_time = -0.5;
     CHECK_THROWS_AS(c.validate(), std::invalid_argument);
     // On another scalar the checks read the value.
     auto f = good.cast<float>();
-    f.tf = -1.0f;
-    CHECK_THROWS_WITH(f.validate(), Catch::StartsWith("pid: tf = -1,"));
+    f.filter_time = -1.0f;
+    CHECK_THROWS_WITH(f.validate(), Catch::StartsWith("pid: filter_time = -1,"));
 }
 
 TEST_CASE("back-calculation picks a positive tracking time for gains of mixed sign", "[pid][anti_windup]") {

@@ -132,8 +132,8 @@ TEST_CASE("LM validates its options", "[hysteresis][grey_box][errors]") {
                       "levenberg_marquardt: initial_damping = nan, expected a finite value > 0 (the damping relative "
                       "to max diag(J'J))");
     CHECK_THROWS_AS(levenberg_marquardt{.initial_damping = 0.0}.minimize_residuals(f, x0), std::invalid_argument);
-    CHECK_THROWS_WITH(levenberg_marquardt{.tol_step = -1.0}.minimize_residuals(f, x0), Catch::Contains("tol_step = -1"));
-    CHECK_THROWS_WITH(levenberg_marquardt{.tol_cost = nan}.minimize_residuals(f, x0), Catch::Contains("tol_cost = nan"));
+    CHECK_THROWS_WITH(levenberg_marquardt{.tol_x = -1.0}.minimize_residuals(f, x0), Catch::Contains("tol_x = -1"));
+    CHECK_THROWS_WITH(levenberg_marquardt{.tol_f = nan}.minimize_residuals(f, x0), Catch::Contains("tol_f = nan"));
     CHECK_THROWS_WITH(levenberg_marquardt{.max_iterations = -1}.minimize_residuals(f, x0),
                       Catch::Contains("max_iterations = -1"));
     CHECK_THROWS_AS(fit_grey_box<2>(f, vector<double, 2>(nan, 0.3)), std::invalid_argument);

@@ -4,7 +4,11 @@
 
 #include <catch2/catch.hpp>
 
+#include "hand_written_loop.hpp"
+#include "paper_fixture.hpp"
+
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace loop_closed_loop_test {  // the names of this file stay its own in a unity build
@@ -95,8 +99,7 @@ TEST_CASE("a diverging loop costs +inf and its trace stops at the last finite sa
     const auto bad = closed_loop(step<double>{}, pushing, unstable);
     const horizon<double> h{.dt = 1e-3, .duration = 2.0};
     const double j = ise(bad, h);
-    CHECK(std::isinf(j));
-    CHECK(j > 0);
+    CHECK(j == std::numeric_limits<double>::infinity());  // +inf, never -inf or NaN
     CHECK(std::isinf(iae(bad, h)));
     CHECK(std::isinf(itae(bad, h)));
     const auto tr = simulate(bad, h);
@@ -125,31 +128,21 @@ TEST_CASE("horizon rejects bad grids", "[horizon][errors]") {
 }
 
 TEST_CASE("the contract of the core runs on the paper's loop", "[loop][contract]") {
-    state_space<double, 2, 1, 1> piezo;
-    piezo.A << 0, 1, -1.9512e7, -57018;
-    piezo.B << 0.00591, -333.55;
-    piezo.C << 1, 0;
-    piezo.D << 0;
     pid<double> c;
     c.kp = 10.3147;
     c.ki = 6.0e3;
     c.kd = 0.0;
-    c.tf = 1e-5;
-    pwm<double> r;
-    r.amplitude = 1.5e-6;
-    r.frequency = 100.0;
-    r.duty = 0.5;
-    const auto drive = series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0});
-    const auto loop = closed_loop(r, c, drive, piezo);
+    c.filter_time = 1e-5;
+    const auto loop = closed_loop(sloop_test::paper_pwm(), c, sloop_test::paper_drive(), sloop_test::paper_plant());
     const horizon<double> h{.dt = 1e-6, .duration = 0.02};
     const double j = ise(loop, h);
     const auto tr = simulate(loop, h);
     REQUIRE(tr.size() == 20000);
-    // The same sum from the trace: two routes through the same recursion.
-    double sum = 0;
-    for (const auto& e : tr.error) sum += e(0) * e(0);
-    CHECK(j == Approx(sum * 1e-6).epsilon(1e-12));
-    CHECK(j > 0);
+    // An independent answer: the same loop written out in scalars
+    // (tests/support/hand_written_loop.hpp shares only zoh with the kernel).
+    CHECK(j == Approx(sloop_test::hand_written_ise({c.kp, c.ki, c.kd, c.filter_time, h.dt, h.duration, 1.5e-6,
+                                                     100.0, 0.5}))
+                   .epsilon(1e-9));
     for (const auto& v : tr.drive) {
         CHECK(v(0) >= 0.0);
         CHECK(v(0) <= 180.0);

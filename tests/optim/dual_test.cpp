@@ -12,6 +12,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "paper_fixture.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -76,13 +78,7 @@ TEST_CASE("Eigen matrices of dual", "[dual]") {
 }
 
 namespace {
-state_space<double, 2, 1, 1> paper_plant() {
-    state_space<double, 2, 1, 1> p;
-    p.A << 0, 1, -1.9512e7, -57018;
-    p.B << 0.00591, -333.55;
-    p.C << 1, 0;
-    return p;
-}
+using sloop_test::paper_plant;
 
 template <class S>
 pid<S> make_pid(S kp, S ki, S kd) {
@@ -90,7 +86,7 @@ pid<S> make_pid(S kp, S ki, S kd) {
     c.kp = kp;
     c.ki = ki;
     c.kd = kd;
-    c.tf = S(5e-5);
+    c.filter_time = S(5e-5);
     return c;
 }
 
@@ -128,12 +124,12 @@ TEST_CASE("exact gradient of the sampled ISE through the kernel vs central diffe
     std::mt19937 gen(2026);
     std::uniform_real_distribution<double> kp(0.5, 3.0), ki(100.0, 3000.0), kd(1e-5, 1e-4);
     SECTION("linear drive, random gains") {
-        for (int k = 0; k < 4; ++k) check_kernel_gradient(gain<double>{6.173e6}, Eigen::Vector3d(kp(gen), ki(gen), kd(gen)));
+        for (int k = 0; k < 4; ++k) check_kernel_gradient(gain<double>{sloop_test::converter}, Eigen::Vector3d(kp(gen), ki(gen), kd(gen)));
     }
     SECTION("scenario B drive with the 0..180 V limit") {
         // Between the instants where the saturation switches the ISE is smooth;
         // at these gains no switch lies within the difference step.
-        check_kernel_gradient(series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0}), Eigen::Vector3d(2.0, 8.0, 1e-4));
+        check_kernel_gradient(series(gain<double>{sloop_test::converter}, saturation<double>{sloop_test::drive_lower, sloop_test::drive_upper}), Eigen::Vector3d(2.0, 8.0, 1e-4));
     }
 }
 

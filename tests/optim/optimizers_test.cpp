@@ -158,8 +158,7 @@ TEST_CASE("+inf values (unstable candidates) are walls, not failures", "[optim][
     CHECK(r.reason == stop_reason::non_finite_start);
     const auto nan = [](const auto&) { return std::numeric_limits<double>::quiet_NaN(); };
     CHECK(nelder_mead{}.minimize(nan, x0).reason == stop_reason::non_finite_start);
-    CHECK(bfgs{.gradient = gradient_source::finite_differences}.minimize(nan, x0).reason ==
-          stop_reason::non_finite_start);
+    CHECK(finite_difference_bfgs{}.minimize(nan, x0).reason == stop_reason::non_finite_start);
 }
 
 TEST_CASE("budgets stop the search and say so", "[optim]") {
@@ -196,6 +195,28 @@ TEST_CASE("a user's random-search policy plugs in", "[optim][concept]") {
     CHECK(r.value == Approx(1.8).margin(0.3));
 }
 
+TEST_CASE("nelder_mead holds a coordinate whose bounds are equal and searches the others", "[optim]") {
+    // f = (x - 1)^2 + 10 (y - 2)^2 + (z - x)^2 with z held at 0.5: the
+    // minimum over (x, y) is x = 0.75, y = 2, f = 0.125 (closed form). A zero
+    // edge for z made two vertices coincide: the simplex was flat from the
+    // start and stopped far from the minimum.
+    const auto f = [](const auto& v) {
+        return (v(0) - 1.0) * (v(0) - 1.0) + 10.0 * (v(1) - 2.0) * (v(1) - 2.0) + (v(2) - v(0)) * (v(2) - v(0));
+    };
+    const box<3> b{vector<double, 3>(-5.0, -5.0, 0.5), vector<double, 3>(5.0, 5.0, 0.5)};
+    const auto r = nelder_mead{.tol_x = 1e-10, .tol_f = 1e-14}.minimize(f, vector<double, 3>(3.0, -1.0, 0.5), b);
+    CHECK(r.converged);
+    CHECK(r.x(2) == 0.5);
+    CHECK(r.x(0) == Approx(0.75).margin(1e-7));
+    CHECK(r.x(1) == Approx(2.0).margin(1e-7));
+    CHECK(r.value == Approx(0.125).margin(1e-12));
+    // Every coordinate held: the start is the answer, after one evaluation.
+    const box<3> all{vector<double, 3>(1.0, 2.0, 3.0), vector<double, 3>(1.0, 2.0, 3.0)};
+    const auto fixed = nelder_mead{}.minimize(f, vector<double, 3>(0.0, 0.0, 0.0), all);
+    CHECK(fixed.x == vector<double, 3>(1.0, 2.0, 3.0));
+    CHECK(fixed.evaluations == 1);
+}
+
 TEST_CASE("bad input is refused with a sentence", "[optim]") {
     const test_problems::booth p;
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -204,10 +225,12 @@ TEST_CASE("bad input is refused with a sentence", "[optim]") {
     const box<2> bad{vector<double, 2>(1.0, 0.0), vector<double, 2>(0.0, 1.0)};
     CHECK_THROWS_AS(nelder_mead{}.minimize(p, p.start(), bad), std::invalid_argument);
     CHECK_THROWS_AS(nelder_mead{.tol_x = -1.0}.minimize(p, p.start()), std::invalid_argument);
-    // A value-only objective asks for finite differences explicitly.
+    // A value-only objective asks for finite differences by its type: bfgs{}
+    // refuses it at compile time (tests/compile_fail/bfgs_not_differentiable.cpp).
     const auto plain = [](const Eigen::Vector2d& x) { return x.squaredNorm(); };
-    CHECK_THROWS_AS(bfgs{}.minimize(plain, vector<double, 2>(1.0, 1.0)), std::invalid_argument);
-    const auto fd = bfgs{.gradient = gradient_source::finite_differences}.minimize(plain, vector<double, 2>(1.0, 1.0));
+    STATIC_REQUIRE_FALSE(DifferentiableObjective<decltype(plain), 2>);
+    const auto fd = finite_difference_bfgs{}.minimize(plain, vector<double, 2>(1.0, 1.0));
     CHECK(fd.x.norm() < 1e-6);
+    CHECK(fd.evaluations >= 5 * fd.gradient_evaluations);  // 1 + 2N evaluations per gradient
 }
 }  // namespace optim_optimizers_test

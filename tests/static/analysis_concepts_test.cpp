@@ -4,7 +4,7 @@
 #include <sloop/blocks/static_blocks.hpp>
 #include <sloop/control/pid.hpp>
 #include <sloop/loop/linear_loop.hpp>
-#include <sloop/loop/linear_sampled_loop.hpp>
+#include <sloop/loop/sampled_closed_loop.hpp>
 #include <sloop/reference/references.hpp>
 
 namespace static_analysis_concepts_test {  // the names of this file stay its own in a unity build

@@ -84,5 +84,30 @@ static_assert(ClosedLoop<loop_t>);
 static_assert(std::is_same_v<loop_t::scalar_type, double>);
 static_assert(loop_t::measured == 1 && loop_t::commands == 1 && loop_t::actuated == 1);
 static_assert(!ClosedLoop<piezo_t>);
+static_assert(ClosedLoop<const loop_t&> && ClosedLoop<loop_t&&>);  // as a forwarding reference deduces it
+
+// ---- discrete plants (identified models) ----
+using model_t = discrete_state_space<double, 4, 2, 1>;
+static_assert(DiscretePlant<model_t> && LinearDiscretePlant<model_t> && !Plant<model_t> && LoopPlant<model_t>);
+static_assert(!DiscretePlant<piezo_t> && LoopPlant<piezo_t>);
+using model_loop_t = decltype(closed_loop(step<double>{}, pid<double>{}, gain<double>{1.0},
+                                          discrete_state_space<double, 2, 1, 1>{}));
+static_assert(ClosedLoop<model_loop_t>);
+
+// ---- the matrices of a linear plant are checked for their sizes ----
+struct wrong_b {
+    using scalar_type = double;
+    static constexpr int states = 2, inputs = 1, outputs = 1;
+    matrix<double, 2, 2> A;
+    matrix<double, 3, 1> B;  // three rows for two states
+    matrix<double, 1, 2> C;
+    matrix<double, 1, 1> D;
+};
+static_assert(HasStateMatrix<wrong_b> && !HasInputMatrix<wrong_b> && HasOutputMatrix<wrong_b> &&
+              HasFeedthroughMatrix<wrong_b> && !HasStateSpaceMatrices<wrong_b>);
+static_assert(HasStateSpaceMatrices<state_space<double, 3, 2, 1>>);
+
+// ---- the arithmetic type under a scalar ----
+static_assert(std::is_same_v<real_scalar_t<float>, float> && std::is_same_v<real_scalar_t<dual<double, 3>>, double>);
 }  // namespace
 }  // namespace static_core_concepts_test

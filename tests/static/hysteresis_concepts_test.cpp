@@ -57,7 +57,11 @@ struct scalar_residuals {  // one number, not one residual per sample
     template <class T>
     T operator()(const vector<T, 2>& x) const { return x(0); }
 };
+struct double_only_residuals {  // "accepts" a dual vector by conversion, returns doubles
+    Eigen::VectorXd operator()(const vector<double, 2>& x) const { return Eigen::VectorXd::Constant(3, x(0)); }
+};
 static_assert(GreyBoxResiduals<good_residuals, 2>);
 static_assert(!GreyBoxResiduals<scalar_residuals, 2>);
+static_assert(!GreyBoxResiduals<double_only_residuals, 2>);
 }  // namespace
 }  // namespace static_hysteresis_concepts_test

@@ -14,36 +14,33 @@
 
 #include <catch2/catch.hpp>
 
+#include "paper_fixture.hpp"
+
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 
 namespace tune_tune_test {  // the names of this file stay its own in a unity build
 
 using namespace sloop;
 
 namespace {
-state_space<double, 2, 1, 1> paper_plant() {
-    state_space<double, 2, 1, 1> p;
-    p.A << 0, 1, -1.9512e7, -57018;
-    p.B << 0.00591, -333.55;
-    p.C << 1, 0;
-    return p;
+using sloop_test::paper_plant;
+pid<double> nominal(double tf) { return sloop_test::make_pid(2, 8, 5, tf); }  // clamping, the default
+auto scenario_b() { return sloop_test::scenario_b_loop(); }
+const horizon<double> h_b = sloop_test::scenario_b_horizon;
+const Eigen::Vector3d lo_b = sloop_test::scenario_b_lower, hi_b = sloop_test::scenario_b_upper;
+
+// Wall time of f(), measured around the call.
+template <class F>
+auto timed(F f, double& seconds) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto r = f();
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
 }
-pid<double> nominal(double tf) {
-    pid<double> c;
-    c.kp = 2;
-    c.ki = 8;
-    c.kd = 5;
-    c.tf = tf;
-    return c;
-}
-auto scenario_b() {
-    return closed_loop(pwm<double>{1.5e-6, 100.0, 0.5}, nominal(5e-5),
-                       series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0}), paper_plant());
-}
-const horizon<double> h_b{1e-5, 0.02};
-const Eigen::Vector3d lo_b(0, 0, 0), hi_b(20, 2e4, 1e-3);
 
 template <class R>
 void check_inside(const R& t, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
@@ -82,13 +79,17 @@ struct random_search {  // a user policy: 300 uniform samples in the box
 
 TEST_CASE("scenario B: both policies beat the start inside the bounds", "[tune]") {
     const auto loop = scenario_b();
-    const auto t1 = tune(loop, h_b, nelder_mead{}, lo_b, hi_b);
-    const auto t2 = tune(loop, h_b, bfgs{}, lo_b, hi_b);
-    for (const auto* t : {&t1, &t2}) {
+    double outside1 = 0.0, outside2 = 0.0;
+    const auto t1 = timed([&] { return tune(loop, h_b, nelder_mead{}, lo_b, hi_b); }, outside1);
+    const auto t2 = timed([&] { return tune(loop, h_b, bfgs{}, lo_b, hi_b); }, outside2);
+    for (const auto& [t, outside] : {std::pair{&t1, outside1}, std::pair{&t2, outside2}}) {
         check_inside(*t, lo_b, hi_b);
         CHECK(std::isfinite(t->cost));
         CHECK(t->cost < t->start_cost);
+        // The reported wall time, in seconds, lies within the time measured
+        // around the call (a unit slip or an unset field would leave it).
         CHECK(t->seconds > 0.0);
+        CHECK(t->seconds <= outside);
         CHECK(t->evaluations > 1);
         // The reported cost is the kernel's cost of the returned controller.
         CHECK(t->cost == Approx(ise(loop.with_controller(t->controller), h_b)).epsilon(1e-12));
@@ -101,20 +102,17 @@ TEST_CASE("scenario B: both policies beat the start inside the bounds", "[tune]"
         CHECK(std::isinf(t->start_cost));
         // Independent check of stability: without the saturation the tuned
         // loop's error energy over 0.18..0.2 s is tiny next to its first 20 ms.
-        const auto linear = closed_loop(loop.reference, t->controller, gain<double>{6.173e6}, loop.plant);
+        const auto linear = closed_loop(loop.reference, t->controller, gain<double>{sloop_test::converter}, loop.plant);
         const double j10 = ise(linear, horizon<double>{1e-5, 0.2});
         const double j9 = ise(linear, horizon<double>{1e-5, 0.18});
         REQUIRE(std::isfinite(j10));
         CHECK(j10 - j9 < 2.0 * ise(linear, h_b));
         CHECK(t->cost < 0.1 * ise(loop.with_controller(start), h_b));
         // The parts of the controller tune does not vary are kept.
-        CHECK(t->controller.tf == loop.controller.tf);
+        CHECK(t->controller.filter_time == loop.controller.filter_time);
         CHECK(t->controller.windup == loop.controller.windup);
     }
-    WARN("scenario B: nelder_mead " << t1.controller.kp << ", " << t1.controller.ki << ", " << t1.controller.kd
-                                    << " ISE " << t1.cost << " (" << t1.evaluations << " evaluations); bfgs "
-                                    << t2.controller.kp << ", " << t2.controller.ki << ", " << t2.controller.kd
-                                    << " ISE " << t2.cost << " (" << t2.evaluations << ")");
+    // The gains, costs and evaluations of both policies are benchmarks/tune/bench_tune.cpp's counters.
     // Both policies land in the same basin, which Octave's fminsearch also
     // finds (kp 4.57, ki 2e4, kd 0, ISE 1.103e-15; benchmarks/peers): within 5 %.
     CHECK(t1.cost == Approx(1.103e-15).epsilon(0.05));
@@ -124,7 +122,7 @@ TEST_CASE("scenario B: both policies beat the start inside the bounds", "[tune]"
 TEST_CASE("an unstable controller is never returned", "[tune][stability]") {
     // Without the saturation the loop's ISE over 20 ms blows up for large gains:
     // the upper bounds include gains whose sampled loop diverges.
-    const auto loop = closed_loop(pwm<double>{1.5e-6, 100.0, 0.5}, nominal(5e-5), gain<double>{6.173e6}, paper_plant())
+    const auto loop = closed_loop(sloop_test::paper_pwm(), nominal(5e-5), gain<double>{sloop_test::converter}, paper_plant())
                           .with_controller([] {
                               pid<double> c = nominal(5e-5);
                               c.kd = 0.0;
@@ -174,16 +172,16 @@ TEST_CASE("a user policy and a user cost plug in", "[tune]") {
 }
 
 TEST_CASE("scenario A: exact ISE of the continuous loop as a value-only cost", "[tune][exact]") {
-    const auto loop = closed_loop(step<double>{1.5e-6}, nominal(0.0), gain<double>{6.173e6}, paper_plant());
+    const auto loop = closed_loop(step<double>{1.5e-6}, nominal(0.0), gain<double>{sloop_test::converter}, paper_plant());
     const Eigen::Vector3d lo(0.1, 1.0, 0.1), hi(20, 1e4, 5);  // contain nominal and paper gains
     const auto cost = value_only([](const auto& l) { return exact_ise(l, 0.02); });
     const auto t = tune(loop, cost, nelder_mead{}, lo, hi);
     check_inside(t, lo, hi);
     CHECK(t.cost < t.start_cost);
     CHECK(t.cost == Approx(exact_ise(loop.with_controller(t.controller), 0.02)).epsilon(1e-12));
-    // A gradient policy needs finite differences on a value-only cost, and says so.
-    CHECK_THROWS_AS(tune(loop, cost, bfgs{}, lo, hi), std::invalid_argument);
-    const auto f = tune(loop, cost, bfgs{.gradient = gradient_source::finite_differences}, lo, hi);
+    // A gradient policy needs finite differences on a value-only cost: bfgs{}
+    // refuses it at compile time (compile_fail/bfgs_not_differentiable.cpp).
+    const auto f = tune(loop, cost, finite_difference_bfgs{}, lo, hi);
     CHECK(f.cost < f.start_cost);
     // The start loop is checked once: a start gain that is not finite names itself.
     auto bad = nominal(0.0);

@@ -13,7 +13,7 @@ using namespace sloop;
 
 int main() {
     const auto loop = closed_loop(step<double>{.amplitude = 1.5e-6},
-                                  pid<double>{.kp = 2, .ki = 8, .kd = 5, .tf = 5e-5}, gain<double>{6.173e6}, plant<2>());
+                                  pid<double>{.kp = 2, .ki = 8, .kd = 5, .filter_time = 5e-5}, gain<double>{6.173e6}, plant<2>());
     std::printf("%d %.6f\n", sampled_stable(loop, 1e-5) ? 1 : 0, sampled_spectral_radius(loop, 1e-5));
 #ifdef SECOND_SIZE
     const auto loop4 = closed_loop(step<double>{.amplitude = 1.5e-6}, pid<double>{.kp = 1, .ki = 1e3},

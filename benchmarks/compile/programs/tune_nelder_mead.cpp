@@ -14,7 +14,7 @@ using namespace sloop;
 
 int main() {
     const auto loop = closed_loop(pwm<double>{.amplitude = 1.5e-6, .frequency = 100.0, .duty = 0.5},
-                                  pid<double>{.kp = 1, .ki = 1e3, .kd = 1e-4, .tf = 5e-5},
+                                  pid<double>{.kp = 1, .ki = 1e3, .kd = 1e-4, .filter_time = 5e-5},
                                   series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0}), plant<2>());
     const auto t = tune(loop, horizon<double>{.dt = 1e-5, .duration = 0.02}, nelder_mead{}, Eigen::Vector3d(0, 0, 0),
                         Eigen::Vector3d(20, 2e4, 1e-3));

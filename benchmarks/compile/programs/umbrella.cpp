@@ -17,7 +17,7 @@ int main() {
     std::printf("%.6e %d %g\n", exact_ise(lin), rh.rhp, stable_interval(lin, &pid<double>::kp).upper);
     // sampled loop with a rail: ISE, sampled stability, tuning
     const auto sat = closed_loop(pwm<double>{.amplitude = 1.5e-6, .frequency = 100.0, .duty = 0.5},
-                                 pid<double>{.kp = 1, .ki = 1e3, .kd = 1e-4, .tf = 5e-5},
+                                 pid<double>{.kp = 1, .ki = 1e3, .kd = 1e-4, .filter_time = 5e-5},
                                  series(gain<double>{6.173e6}, saturation<double>{0.0, 180.0}), p);
     const horizon<double> h{.dt = 1e-5, .duration = 0.02};
     const auto t = tune(sat, h, nelder_mead{}, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20, 2e4, 1e-3));

@@ -107,15 +107,15 @@ std::array<double, N + 1> loop_polynomial_full(const polynomial<2>& dc, const po
 // controller states exist) follows linear_closed_loop: st forces a state in.
 template <class L>
 [[nodiscard]] polynomial<linear_loop_size<L>> characteristic_polynomial(const L& loop, linear_structure st = {}) {
-    detail::check_linear_loop<L>();
+    static_assert(detail::linear_loop_checks<L>::ok);
     constexpr int N = linear_loop_size<L>;
     const pid<double>& c = loop.controller;
     detail::check_pid(c);
     const auto pt = plant_transfer(loop);
     const bool integ = c.ki != 0.0 || st.force_integrator;
     const bool has_d = c.kd != 0.0 || st.force_filter;
-    detail::check_proper<L>(loop, has_d, c.tf, "characteristic_polynomial");
-    const auto ctl = detail::pid_transfer(c.kp, c.ki, c.kd, c.tf, integ, has_d);
+    detail::check_proper<L>(loop, has_d, c.filter_time, "characteristic_polynomial");
+    const auto ctl = detail::pid_transfer(c.kp, c.ki, c.kd, c.filter_time, integ, has_d);
     polynomial<N> p;
     p.degree = N;
     p.c = detail::loop_polynomial_full<N>(ctl.den, ctl.num, pt.den, pt.num, true);

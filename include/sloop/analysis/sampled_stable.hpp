@@ -15,7 +15,7 @@
 
 #include <sloop/analysis/eigenvalues.hpp>
 #include <sloop/analysis/jury.hpp>
-#include <sloop/loop/linear_sampled_loop.hpp>
+#include <sloop/loop/sampled_closed_loop.hpp>
 
 #include <utility>
 

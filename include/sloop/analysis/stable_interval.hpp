@@ -144,21 +144,21 @@ template <class L>
     if (!std::isfinite(now))
         throw detail::analysis_argument_error("stable_interval", detail::pid_gain_name(g), now,
                                               "a finite present value of the gain that is varied");
-    detail::check_linear_loop<L>();
+    static_assert(detail::linear_loop_checks<L>::ok);
     detail::check_pid(loop.controller);
     constexpr int N = linear_loop_size<L>;
     const auto st = detail::structure_for<L>(g);
     const pid<double>& c = loop.controller;
     const bool integ = c.ki != 0.0 || st.force_integrator;
     const bool has_d = c.kd != 0.0 || st.force_filter;
-    detail::check_proper<L>(loop, has_d, c.tf, "stable_interval");
+    detail::check_proper<L>(loop, has_d, c.filter_time, "stable_interval");
     const auto pt = plant_transfer(loop);
     // p(g) = dc den + (nc0 + g nc1) num: p0 and p1 assembled apart (p(1) - p(0)
     // would cancel the large den terms and leave their rounding in p1).
     const pid<double> c0 = detail::with_gain(loop, g, 0.0).controller;
-    const auto ctl0 = detail::pid_transfer(c0.kp, c0.ki, c0.kd, c0.tf, integ, has_d);
+    const auto ctl0 = detail::pid_transfer(c0.kp, c0.ki, c0.kd, c0.filter_time, integ, has_d);
     const auto ctl1 = detail::pid_transfer(g == &pid<double>::kp ? 1.0 : 0.0, g == &pid<double>::ki ? 1.0 : 0.0,
-                                           g == &pid<double>::kd ? 1.0 : 0.0, c.tf, integ, has_d);
+                                           g == &pid<double>::kd ? 1.0 : 0.0, c.filter_time, integ, has_d);
     const std::array<double, N + 1> p0 = detail::loop_polynomial_full<N>(ctl0.den, ctl0.num, pt.den, pt.num, true);
     const std::array<double, N + 1> p1 = detail::loop_polynomial_full<N>(ctl1.den, ctl1.num, pt.den, pt.num, false);
     const std::vector<double> cand = detail::axis_crossing_gains(p0.data(), p1.data(), N);

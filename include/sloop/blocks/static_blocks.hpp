@@ -18,7 +18,7 @@ namespace sloop {
 
 // The one shape of a bad-parameter error (docs/errors.md): the block, the
 // parameter, its value and what was expected, e.g.
-// "pid: tf = -1e-06, expected a finite value >= 0 (the derivative filter time constant)".
+// "pid: filter_time = -1e-06, expected a finite value >= 0 (the derivative filter time constant)".
 // Blocks check their parameters once, where a loop or a cost is built, never
 // per sample; the message is only assembled on the throwing path.
 namespace detail {

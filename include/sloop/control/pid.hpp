@@ -1,7 +1,7 @@
 #pragma once
-// Digital PID in parallel form, kp + ki/s + kd s/(tf s + 1), run once per
+// Digital PID in parallel form, kp + ki/s + kd s/(Tf s + 1), run once per
 // sample: forward-Euler integral, backward-Euler derivative filter (stable
-// for every tf >= 0; tf = 0 gives the plain backward difference), optional
+// for every filter time Tf >= 0; Tf = 0 gives the plain backward difference), optional
 // derivative on the measurement, and anti-windup against the drive's limits.
 
 #include <sloop/blocks/static_blocks.hpp>
@@ -29,7 +29,7 @@ struct pid {
     S kp = S(0);
     S ki = S(0);
     S kd = S(0);
-    S tf = S(0);  // derivative filter time constant, seconds
+    S filter_time = S(0);  // Tf, the derivative filter's time constant, seconds (was tf)
     anti_windup windup = anti_windup::clamping;
     derivative_on derivative = derivative_on::error;
     // Back-calculation time constant; 0 picks sqrt(Ti Td) (Astrom & Hagglund),
@@ -48,7 +48,7 @@ struct pid {
                                     const limits<S, 1>& range) const {
         const S e = r(0) - y(0);
         const S din = derivative == derivative_on::error ? e : S(-y(0));
-        const S d = (tf * s.filtered + kd * (din - s.previous)) / (tf + dt);
+        const S d = (filter_time * s.filtered + kd * (din - s.previous)) / (filter_time + dt);
         const S u = kp * e + s.integral + d;
         const S lo = range.lower(0);
         const S hi = range.upper(0);
@@ -94,14 +94,14 @@ struct pid {
     }
 
     // Checked once where a loop or a cost is built, not in step(): the
-    // kernel stays a few multiply-adds. A tf < 0 would put the filter's pole
+    // kernel stays a few multiply-adds. A filter_time < 0 would put the filter's pole
     // outside the unit circle; an enum value outside its list would make
     // step() skip the integrator silently.
     void validate() const {
         detail::require_finite("pid", "kp", kp, "a finite value (the proportional gain)");
         detail::require_finite("pid", "ki", ki, "a finite value (the integral gain)");
         detail::require_finite("pid", "kd", kd, "a finite value (the derivative gain)");
-        detail::require_finite_non_negative("pid", "tf", tf,
+        detail::require_finite_non_negative("pid", "filter_time", filter_time,
                                             "a finite value >= 0 (the derivative filter time constant)");
         detail::require_finite_non_negative(
             "pid", "tracking_time", tracking_time,
@@ -128,7 +128,20 @@ struct pid {
 
     template <class T>
     [[nodiscard]] pid<T> cast() const {
-        return {T(kp), T(ki), T(kd), T(tf), windup, derivative, T(tracking_time)};
+        return {T(kp), T(ki), T(kd), T(filter_time), windup, derivative, T(tracking_time)};
+    }
+
+    // Tunable (core/tunable.hpp): the gains kp, ki, kd; the filter, the
+    // anti-windup and the tracking time are kept.
+    static constexpr int parameter_count = 3;
+    [[nodiscard]] vector<S, 3> parameters() const { return vector<S, 3>(kp, ki, kd); }
+    template <class T>
+    [[nodiscard]] pid<T> with_parameters(const vector<T, 3>& p) const {
+        pid<T> c = cast<T>();
+        c.kp = p(0);
+        c.ki = p(1);
+        c.kd = p(2);
+        return c;
     }
 };
 

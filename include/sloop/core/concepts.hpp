@@ -72,18 +72,67 @@ template <class P>
 concept Plant = HasScalar<P> && HasSignalSizes<P> && HasStateCount<P> && HasState<P> &&
                 HasOutputMap<P> && HasDynamics<P>;
 
+// A fixed-size Eigen matrix of exactly R x C: a concept on the declared
+// type, not on convertibility (Eigen converts any size to any size and only
+// asserts at run time).
+template <class M, int R, int C>
+concept MatrixOfSize = requires {
+    { std::remove_cvref_t<M>::RowsAtCompileTime } -> std::convertible_to<int>;
+    { std::remove_cvref_t<M>::ColsAtCompileTime } -> std::convertible_to<int>;
+} && (std::remove_cvref_t<M>::RowsAtCompileTime == R) && (std::remove_cvref_t<M>::ColsAtCompileTime == C);
+
 // A linear plant exposes its matrices, which lets the loop advance it exactly
 // (zero-order hold) and lets analysis form the closed loop in closed form.
+// Each is checked for its size by name, so that a B of the wrong height is
+// reported here as HasInputMatrix, not deep inside a stepper.
 template <class P>
-concept HasStateSpaceMatrices = requires(const P& p) {
-    { p.A } -> std::convertible_to<matrix<scalar_t<P>, P::states, P::states>>;
-    { p.B } -> std::convertible_to<matrix<scalar_t<P>, P::states, P::inputs>>;
-    { p.C } -> std::convertible_to<matrix<scalar_t<P>, P::outputs, P::states>>;
-    { p.D } -> std::convertible_to<matrix<scalar_t<P>, P::outputs, P::inputs>>;
+concept HasStateMatrix = requires(const P& p) {
+    { p.A } -> MatrixOfSize<P::states, P::states>;
 };
+template <class P>
+concept HasInputMatrix = requires(const P& p) {
+    { p.B } -> MatrixOfSize<P::states, P::inputs>;
+};
+template <class P>
+concept HasOutputMatrix = requires(const P& p) {
+    { p.C } -> MatrixOfSize<P::outputs, P::states>;
+};
+template <class P>
+concept HasFeedthroughMatrix = requires(const P& p) {
+    { p.D } -> MatrixOfSize<P::outputs, P::inputs>;
+};
+template <class P>
+concept HasStateSpaceMatrices =
+    HasStateMatrix<P> && HasInputMatrix<P> && HasOutputMatrix<P> && HasFeedthroughMatrix<P> && requires(const P& p) {
+        { p.A } -> std::convertible_to<matrix<scalar_t<P>, P::states, P::states>>;
+        { p.B } -> std::convertible_to<matrix<scalar_t<P>, P::states, P::inputs>>;
+        { p.C } -> std::convertible_to<matrix<scalar_t<P>, P::outputs, P::states>>;
+        { p.D } -> std::convertible_to<matrix<scalar_t<P>, P::outputs, P::inputs>>;
+    };
 
 template <class P>
 concept LinearPlant = Plant<P> && HasStateSpaceMatrices<P>;
+
+// A discrete-time plant x[k+1] = f(x[k], u[k]), y[k] = h(x[k], u[k]) at its
+// own sample time dt (what identification returns): a loop running at that
+// sample time advances it exactly, one next() per controller sample.
+template <class P>
+concept HasDiscreteDynamics = requires(const P& p, const typename P::state_type& x, const input_t<P>& u) {
+    { p.next(x, u) } -> std::convertible_to<typename P::state_type>;
+    { p.dt } -> std::convertible_to<scalar_t<P>>;
+};
+
+template <class P>
+concept DiscretePlant = HasScalar<P> && HasSignalSizes<P> && HasStateCount<P> && HasState<P> &&
+                        HasOutputMap<P> && HasDiscreteDynamics<P>;
+
+template <class P>
+concept LinearDiscretePlant = DiscretePlant<P> && HasStateSpaceMatrices<P>;
+
+// What a closed loop can hold: a continuous plant (advanced between samples
+// by zero-order hold or an integrator) or a discrete one at the loop's dt.
+template <class P>
+concept LoopPlant = Plant<P> || DiscretePlant<P>;
 
 // ---- controllers -----------------------------------------------------------
 

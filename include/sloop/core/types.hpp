@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 namespace sloop {
 
@@ -38,6 +39,20 @@ constexpr double value_of(const S& s) {
         return value_of(s.value());
     }
 }
+
+// The arithmetic type under a scalar: S itself, or what an automatic-
+// differentiation scalar carries its value in (dual<double, N> -> double).
+template <class S>
+struct real_scalar {
+    using type = S;
+};
+template <class S>
+    requires(!std::is_arithmetic_v<S>) && requires(const S& s) { s.value(); }
+struct real_scalar<S> {
+    using type = typename real_scalar<std::remove_cvref_t<decltype(std::declval<const S&>().value())>>::type;
+};
+template <class S>
+using real_scalar_t = typename real_scalar<S>::type;
 
 template <class S>
 bool is_finite(const S& s) {

@@ -79,36 +79,40 @@ nyquist_table nyquist_of(const frequency_response<N>& f, double w_min, double w_
     return t;
 }
 
+// One table of the loop's response over a log band, continuous (sampled =
+// false) or as sampled at dt, filled by fill(f, w_min, w_max, n).
+template <class L, class Fill>
+[[nodiscard]] auto frequency_table(const char* who, const L& loop, double w_min, double w_max, int n, bool sampled,
+                                   double dt, Fill fill) {
+    if (sampled) require_sample_time(who, "dt", dt);
+    const frequency_response<L::plant_type::states> f(loop, sampled ? dt : 0.0, who);
+    check_band(who, w_min, w_max, n, f.max_frequency());
+    return fill(f, w_min, w_max, n);
+}
+
+inline constexpr auto fill_bode = [](const auto& f, double a, double b, int n) { return bode_of(f, a, b, n); };
+inline constexpr auto fill_nyquist = [](const auto& f, double a, double b, int n) { return nyquist_of(f, a, b, n); };
+
 }  // namespace detail
 
 template <FrequencyLoop L>
 [[nodiscard]] bode_table bode(const L& loop, double w_min, double w_max, int n) {
-    const frequency_response<L::plant_type::states> f(loop, 0.0, "bode");
-    detail::check_band("bode", w_min, w_max, n, f.max_frequency());
-    return detail::bode_of(f, w_min, w_max, n);
+    return detail::frequency_table("bode", loop, w_min, w_max, n, false, 0.0, detail::fill_bode);
 }
 
 template <FrequencyLoop L>
 [[nodiscard]] bode_table bode(const L& loop, double w_min, double w_max, int n, double dt) {
-    detail::require_sample_time("bode", "dt", dt);
-    const frequency_response<L::plant_type::states> f(loop, dt, "bode");
-    detail::check_band("bode", w_min, w_max, n, f.max_frequency());
-    return detail::bode_of(f, w_min, w_max, n);
+    return detail::frequency_table("bode", loop, w_min, w_max, n, true, dt, detail::fill_bode);
 }
 
 template <FrequencyLoop L>
 [[nodiscard]] nyquist_table nyquist(const L& loop, double w_min, double w_max, int n) {
-    const frequency_response<L::plant_type::states> f(loop, 0.0, "nyquist");
-    detail::check_band("nyquist", w_min, w_max, n, f.max_frequency());
-    return detail::nyquist_of(f, w_min, w_max, n);
+    return detail::frequency_table("nyquist", loop, w_min, w_max, n, false, 0.0, detail::fill_nyquist);
 }
 
 template <FrequencyLoop L>
 [[nodiscard]] nyquist_table nyquist(const L& loop, double w_min, double w_max, int n, double dt) {
-    detail::require_sample_time("nyquist", "dt", dt);
-    const frequency_response<L::plant_type::states> f(loop, dt, "nyquist");
-    detail::check_band("nyquist", w_min, w_max, n, f.max_frequency());
-    return detail::nyquist_of(f, w_min, w_max, n);
+    return detail::frequency_table("nyquist", loop, w_min, w_max, n, true, dt, detail::fill_nyquist);
 }
 
 }  // namespace sloop

@@ -114,7 +114,7 @@ template <int N>
 double feature_scale(const frequency_response<N>& f) {
     const pid<double>& c = f.controller();
     double s = 0.0;
-    if (c.tf > 0.0) s = std::max(s, 1.0 / c.tf);
+    if (c.filter_time > 0.0) s = std::max(s, 1.0 / c.filter_time);
     if (c.kp != 0.0 && c.ki != 0.0) s = std::max(s, std::abs(c.ki / c.kp));
     if (c.kd != 0.0 && c.kp != 0.0) s = std::max(s, std::abs(c.kp / c.kd));
     if (c.kd != 0.0 && c.ki != 0.0) s = std::max(s, std::sqrt(std::abs(c.ki / c.kd)));

@@ -149,7 +149,7 @@ template <int N>
     c.validate();
     detail::require_frequency("controller_transfer", w);
     const complex_double s{0.0, w};
-    return c.kp + c.ki / s + c.kd * s / (c.tf * s + 1.0);
+    return c.kp + c.ki / s + c.kd * s / (c.filter_time * s + 1.0);
 }
 
 // pid::step with the drive unlimited is linear: u_k = kp e_k + I_k + d_k,
@@ -163,7 +163,7 @@ template <int N>
     detail::require_sampled_frequency("controller_transfer", w, dt);
     const complex_double zm1 = detail::z_minus_one(w, dt);
     // (tf + dt) z - tf = (tf + dt)(z - 1) + dt, accurate when z is near 1.
-    return c.kp + c.ki * dt / zm1 + c.kd * zm1 / ((c.tf + dt) * zm1 + dt);
+    return c.kp + c.ki * dt / zm1 + c.kd * zm1 / ((c.filter_time + dt) * zm1 + dt);
 }
 
 // ---- the plant -------------------------------------------------------------
@@ -261,10 +261,10 @@ public:
         const pid<double>& c = controller_;
         if (sampled()) {
             const complex_double zm1 = detail::z_minus_one(w, dt_);
-            return c.kp + c.ki * dt_ / zm1 + c.kd * zm1 / ((c.tf + dt_) * zm1 + dt_);
+            return c.kp + c.ki * dt_ / zm1 + c.kd * zm1 / ((c.filter_time + dt_) * zm1 + dt_);
         }
         const complex_double s{0.0, w};
-        return c.kp + c.ki / s + c.kd * s / (c.tf * s + 1.0);
+        return c.kp + c.ki / s + c.kd * s / (c.filter_time * s + 1.0);
     }
     [[nodiscard]] complex_double loop_at(double w) const { return controller_at(w) * plant_at(w); }
 

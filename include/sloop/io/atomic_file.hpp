@@ -53,7 +53,11 @@ public:
         for (int attempt = 0; attempt < 16 && !file_; ++attempt) {
             char suffix[24];
             std::snprintf(suffix, sizeof suffix, "%016llx", any(rd));
-            temp_ = folder / ("." + target.filename().string() + ".tmp-" + suffix);
+            // Appended piece by piece: g++ 12 reads "." + std::string&& as a
+            // possibly overlapping copy (a false -Wrestrict at -O2).
+            std::string name = ".";
+            name.append(target.filename().string()).append(".tmp-").append(suffix);
+            temp_ = folder / name;
             // "x": exclusive creation, so two writers never share a temporary file
             file_ = std::fopen(temp_.string().c_str(), "wbx");
             if (file_) break;

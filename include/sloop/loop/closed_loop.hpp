@@ -14,7 +14,7 @@
 
 namespace sloop {
 
-template <Reference R, Controller C, StaticBlock D, Plant P>
+template <Reference R, Controller C, StaticBlock D, LoopPlant P>
 struct closed_loop_t {
     static_assert(C::outputs == D::inputs,
                   "closed_loop: the controller's command count (Controller::outputs) must equal the "
@@ -67,29 +67,98 @@ struct closed_loop_t {
     }
 };
 
-template <Reference R, Controller C, StaticBlock D, Plant P>
-[[nodiscard]] closed_loop_t<R, C, D, P> closed_loop(R reference, C controller, D drive, P plant) {
-    closed_loop_t<R, C, D, P> loop{std::move(reference), std::move(controller), std::move(drive), std::move(plant)};
-    loop.validate();
-    return loop;
+namespace detail {
+
+// The checks of closed_loop(...), one sentence each, in the order a reader
+// would check them. They are static_asserts in the one overload that matches
+// by arity rather than constraints, so that a wrong block is reported by what
+// it lacks (the compiler's note names the missing part, e.g. HasOutputMap)
+// and not as "no matching function" with every overload listed.
+template <class R, class C, class P>
+constexpr bool check_loop_blocks() {
+    static_assert(Reference<R>,
+                  "closed_loop: the first argument must be a Reference (scalar_type and value(t); see "
+                  "docs/concepts/reference.md)");
+    static_assert(Controller<C>,
+                  "closed_loop: the second argument must be a Controller (scalar_type, sizes, state and "
+                  "step(s, r, y, dt, range); see docs/concepts/controller.md)");
+    // A block with a sample time is judged as a discrete plant, any other as
+    // a continuous one, so that the note names the part it lacks.
+    if constexpr (requires(const P& p) { p.dt; })
+        static_assert(DiscretePlant<P>,
+                      "closed_loop: the last argument, a plant with its own dt, must be a DiscretePlant "
+                      "(next(x, u), output(x, u), dt; see docs/concepts/plant.md)");
+    else
+        static_assert(Plant<P>,
+                      "closed_loop: the last argument must be a Plant (derivative(x, u), output(x, u)) or a "
+                      "DiscretePlant (next(x, u), output(x, u), dt); see docs/concepts/plant.md");
+    return Reference<R> && Controller<C> && (Plant<P> || DiscretePlant<P>);
+}
+
+// Blocks on different arithmetic types would run silently on the wider one
+// (a float plant under a double PID runs in double). Automatic
+// differentiation is not a different type: dual<double, N> runs on double.
+template <class C, class D, class P>
+constexpr void check_loop_scalars() {
+    using p = real_scalar_t<scalar_t<P>>;
+    if constexpr (!std::is_same_v<real_scalar_t<scalar_t<C>>, p>)
+        static_assert(std::is_same_v<real_scalar_t<scalar_t<C>>, p>,
+                      "closed_loop: the controller and the plant run on different arithmetic types (e.g. a float "
+                      "plant under a double pid); build both on one type, e.g. plant.template cast<double>() or "
+                      "pid<float>");
+    else
+        static_assert(std::is_same_v<real_scalar_t<scalar_t<D>>, p>,
+                      "closed_loop: the drive and the plant run on different arithmetic types; build the drive on "
+                      "the plant's scalar, e.g. gain<float> for a float plant");
+}
+
+}  // namespace detail
+
+template <class R, class C, class D, class P>
+[[nodiscard]] auto closed_loop(R reference, C controller, D drive, P plant) {
+    constexpr bool blocks = detail::check_loop_blocks<R, C, P>();
+    static_assert(StaticBlock<D>,
+                  "closed_loop: the third of four arguments, the drive, must be a StaticBlock (apply u -> v "
+                  "and input_limits(); e.g. gain, saturation, series; see docs/concepts/static_block.md)");
+    if constexpr (blocks && StaticBlock<D>) {
+        detail::check_loop_scalars<C, D, P>();
+        closed_loop_t<R, C, D, P> loop{std::move(reference), std::move(controller), std::move(drive),
+                                       std::move(plant)};
+        loop.validate();
+        return loop;
+    }
 }
 
 // Without a drive chain the command goes straight to the plant.
-template <Reference R, Controller C, Plant P>
+template <class R, class C, class P>
 [[nodiscard]] auto closed_loop(R reference, C controller, P plant) {
-    using D = identity<scalar_t<C>, C::outputs>;
-    closed_loop_t<R, C, D, P> loop{std::move(reference), std::move(controller), D{}, std::move(plant)};
-    loop.validate();
-    return loop;
+    constexpr bool blocks = detail::check_loop_blocks<R, C, P>();
+    if constexpr (blocks) {
+        static_assert(C::outputs == P::inputs,
+                      "closed_loop: without a drive the command goes straight to the plant, so the controller's "
+                      "command count (Controller::outputs) must equal the plant's input count (Plant::inputs); "
+                      "put a drive block between them with closed_loop(reference, controller, drive, plant)");
+        using D = identity<scalar_t<C>, C::outputs>;
+        detail::check_loop_scalars<C, D, P>();
+        closed_loop_t<R, C, D, P> loop{std::move(reference), std::move(controller), D{}, std::move(plant)};
+        loop.validate();
+        return loop;
+    }
 }
 
+namespace detail {
 template <class L>
-concept ClosedLoop = requires {
+concept ClosedLoopValue = requires {
     typename L::reference_type;
     typename L::controller_type;
     typename L::drive_type;
     typename L::plant_type;
-} && std::is_same_v<std::remove_cvref_t<L>, closed_loop_t<typename L::reference_type, typename L::controller_type,
-                                                          typename L::drive_type, typename L::plant_type>>;
+} && std::is_same_v<L, closed_loop_t<typename L::reference_type, typename L::controller_type,
+                                     typename L::drive_type, typename L::plant_type>>;
+}  // namespace detail
+
+// A closed_loop(...) value, whatever its cv- and reference qualifiers.
+template <class L>
+concept ClosedLoop = detail::ClosedLoopValue<std::remove_cvref_t<L>>;
 
 }  // namespace sloop

@@ -57,6 +57,7 @@ struct linear_loop_model {
 // that small_signal_loop (loop/small_signal.hpp) turns into a linear loop.
 template <class L>
 concept PidLoopAroundLinearPlant = ClosedLoop<L> && LinearPlant<typename L::plant_type> &&
+                                   std::is_same_v<scalar_t<typename L::plant_type>, double> &&
                                    std::is_same_v<typename L::controller_type, pid<double>>;
 
 // An all-linear PID loop (a linear drive too): what linear_closed_loop and
@@ -69,12 +70,14 @@ inline constexpr int linear_loop_size = L::plant_type::states + 2;
 
 namespace detail {
 
+// The static checks live in a class body, so that they fire where a caller
+// names the class (static_assert(detail::linear_loop_checks<L>::ok)), before the compiler goes
+// on into the caller's own body: a saturating drive is reported by its
+// sentence first, not as a missing linear_map() two lines later.
+// What every linear analysis needs besides the plant: a linear drive and a
+// pid<double> on a double plant.
 template <class L>
-void check_linear_loop() {
-    static_assert(ClosedLoop<L>, "linear loop analysis takes a closed_loop(...) value");
-    static_assert(LinearPlant<typename L::plant_type>,
-                  "linear loop analysis needs a linear plant (one exposing A, B, C, D); a nonlinear "
-                  "plant has no exact closed-loop state-space model");
+struct linear_parts_checks {
     static_assert(LinearStaticBlock<typename L::drive_type>,
                   "linear loop analysis needs a linear drive (a gain or identity with linear_map()); a "
                   "saturation is not linear -- analyse the loop's small-signal model instead, "
@@ -83,7 +86,33 @@ void check_linear_loop() {
                   "linear loop analysis is implemented for a pid<double> controller");
     static_assert(std::is_same_v<scalar_t<typename L::plant_type>, double>,
                   "linear loop analysis runs in double: cast the plant to double first");
-}
+    static constexpr bool ok = true;
+};
+
+// The continuous (exact) analysis: a continuous linear plant.
+template <class L>
+struct linear_loop_checks {
+    static_assert(ClosedLoop<L>, "linear loop analysis takes a closed_loop(...) value");
+    static_assert(!DiscretePlant<typename L::plant_type>,
+                  "the continuous-time analysis needs a continuous plant, and this loop's plant is discrete "
+                  "(it runs at its own dt): use the sampled analysis (sampled_stable(loop, dt)), or convert "
+                  "the model with d2c (ident/convert.hpp)");
+    static_assert(DiscretePlant<typename L::plant_type> || LinearPlant<typename L::plant_type>,
+                  "linear loop analysis needs a linear plant (one exposing A, B, C, D); a nonlinear "
+                  "plant has no exact closed-loop state-space model");
+    static constexpr bool ok = linear_parts_checks<L>::ok;
+};
+
+// The sampled analysis: a continuous linear plant (held by ZOH) or a linear
+// discrete plant at its own dt.
+template <class L>
+struct sampled_loop_checks {
+    static_assert(ClosedLoop<L>, "sampled loop analysis takes a closed_loop(...) value");
+    static_assert(LinearPlant<typename L::plant_type> || LinearDiscretePlant<typename L::plant_type>,
+                  "sampled loop analysis needs a linear plant (one exposing A, B, C, D), continuous or "
+                  "discrete; a nonlinear plant has no exact closed-loop state-space model");
+    static constexpr bool ok = linear_parts_checks<L>::ok;
+};
 
 // The pid's own checks (finite gains, tf >= 0, a known enum): std::invalid_argument naming the parameter.
 inline void check_pid(const pid<double>& c) { c.validate(); }
@@ -93,7 +122,7 @@ inline void check_pid(const pid<double>& c) { c.validate(); }
 // The plant input per unit controller command (B G) and the feedthrough D G.
 template <class L>
 [[nodiscard]] auto loop_plant_input(const L& loop) {
-    detail::check_linear_loop<L>();
+    static_assert(detail::linear_loop_checks<L>::ok);
     using P = typename L::plant_type;
     const matrix<double, P::inputs, 1> g = loop.drive.linear_map().template cast<double>();
     const vector<double, P::states> b = loop.plant.B * g;
@@ -113,7 +142,7 @@ template <class L>
 // feedthrough (the command would contain the derivative of itself).
 template <class L>
 [[nodiscard]] linear_loop_model<linear_loop_size<L>> linear_closed_loop(const L& loop, linear_structure st = {}) {
-    detail::check_linear_loop<L>();
+    static_assert(detail::linear_loop_checks<L>::ok);
     constexpr int Nx = L::plant_type::states;
     constexpr int N = Nx + 2;
     const pid<double>& c = loop.controller;
@@ -127,9 +156,9 @@ template <class L>
     int n = Nx;
     if (c.ki != 0.0 || st.force_integrator) m.integrator_index = n++;
     const bool has_d = c.kd != 0.0 || st.force_filter;
-    if (has_d && c.tf > 0.0) m.filter_index = n++;
+    if (has_d && c.filter_time > 0.0) m.filter_index = n++;
     m.n = n;
-    m.ideal_derivative = c.kd != 0.0 && c.tf == 0.0;
+    m.ideal_derivative = c.kd != 0.0 && c.filter_time == 0.0;
     const bool on_error = c.derivative == derivative_on::error;
 
     // Command u = ku xi + lu r, found by solving the algebraic loop through
@@ -171,7 +200,7 @@ template <class L>
     } else {
         // u = ke e + km (-y) + ki z + cw w, e = r - y, y = C x + d u
         const bool filt = wi >= 0;
-        const double kdf = filt ? c.kd / c.tf : 0.0;
+        const double kdf = filt ? c.kd / c.filter_time : 0.0;
         const double ke = c.kp + (on_error ? kdf : 0.0);
         const double km = on_error ? 0.0 : kdf;
         const double den = 1.0 + (ke + km) * d;
@@ -200,17 +229,17 @@ template <class L>
     }
     if (wi >= 0 && m.filter_is_derivative) {
         // tf q' = -C x' - q (x' is the plant's rows of A and B just assembled)
-        m.A.row(wi) = -(C * m.A.template topRows<Nx>()) / c.tf;
-        m.A(wi, wi) -= 1.0 / c.tf;
-        m.B(wi) = -(C * m.B.template head<Nx>())(0, 0) / c.tf;
-        if (on_error) m.jump(wi) = 1.0 / c.tf;
+        m.A.row(wi) = -(C * m.A.template topRows<Nx>()) / c.filter_time;
+        m.A(wi, wi) -= 1.0 / c.filter_time;
+        m.B(wi) = -(C * m.B.template head<Nx>())(0, 0) / c.filter_time;
+        if (on_error) m.jump(wi) = 1.0 / c.filter_time;
     } else if (wi >= 0) {
         // tf w' = din - w, din = e or -y
         const matrix<double, 1, N> din = on_error ? m.ce : matrix<double, 1, N>(-m.cy);
         const double dr = on_error ? m.de : -m.dy;
-        m.A.row(wi) = din / c.tf;
-        m.A(wi, wi) -= 1.0 / c.tf;
-        m.B(wi) = dr / c.tf;
+        m.A.row(wi) = din / c.filter_time;
+        m.A(wi, wi) -= 1.0 / c.filter_time;
+        m.B(wi) = dr / c.filter_time;
     }
     if (!all_finite(m.A) || !all_finite(m.B))
         throw std::domain_error("linear loop: the closed-loop model is not finite (gains too large?)");

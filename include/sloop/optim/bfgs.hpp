@@ -3,6 +3,11 @@
 // strong-Wolfe line search. Gradients are exact: the objective is run on
 // dual numbers (finite differences only when asked). Box bounds by the
 // smooth MINUIT transform of box<N>, so the inner problem is unconstrained.
+//
+// bfgs needs a differentiable objective, and says so at compile time: one
+// that cannot run on dual numbers and has no gradient() is refused by a
+// static_assert at the call. finite_difference_bfgs accepts any objective
+// and takes its gradients by central differences.
 
 #include <sloop/optim/concepts.hpp>
 #include <sloop/optim/gradient.hpp>
@@ -14,14 +19,18 @@
 
 namespace sloop {
 
-struct bfgs {
-    gradient_source gradient = gradient_source::automatic;
+template <gradient_source Default>
+struct basic_bfgs {
+    // automatic: exact gradients. finite_differences: central differences,
+    // also on a differentiable objective (to compare, or when its dual
+    // evaluation is slow).
+    gradient_source gradient = Default;
     double tol_g = 1e-8;   // infinity norm of the (inner) gradient
     double tol_f = 1e-14;  // relative change of the value over an iteration ...
     double tol_x = 1e-12;  // ... together with the infinity norm of the step
     long max_iterations = 2000;
     long max_evaluations = 20000;
-    wolfe_options line_search{};
+    wolfe_line_search_options line_search{};
 
     template <class F, int N>
         requires Objective<F, N>
@@ -32,6 +41,10 @@ struct bfgs {
     template <class F, int N>
         requires Objective<F, N>
     [[nodiscard]] optimization_result<N> minimize(const F& f, const vector<double, N>& x0, const box<N>& bounds) const {
+        static_assert(Default == gradient_source::finite_differences || DifferentiableObjective<F, N>,
+                      "bfgs: the objective cannot be run on dual numbers and has no gradient(). Write it "
+                      "generically over its scalar (template <class V> auto operator()(const V& x) const), "
+                      "give it a gradient(x) member, or use finite_difference_bfgs{} (central differences)");
         bounds.validate();
         if (!all_finite(x0)) throw std::invalid_argument("bfgs: the start point has a non-finite coordinate");
         if (!(tol_g >= 0.0) || !(tol_f >= 0.0) || !(tol_x >= 0.0))
@@ -81,20 +94,20 @@ private:
     template <int N, class G>
     [[nodiscard]] double evaluate(const G& g, const vector<double, N>& u, vector<double, N>& grad,
                                   optimization_result<N>& res) const {
-        double v;
-        if (gradient == gradient_source::finite_differences) {
+        double v = 0.0;
+        bool exact = false;
+        if constexpr (DifferentiableObjective<G, N>) {
+            exact = gradient == gradient_source::automatic;
+            if (exact) v = value_and_gradient<N>(g, u, grad);
+        }
+        if (exact) {
+            ++res.evaluations;
+        } else {
+            // Central differences: asked for, or the only way (finite_difference_bfgs
+            // on an objective that is not differentiable; bfgs refuses those above).
             v = static_cast<double>(g(u));
             grad = central_difference_gradient<N>(g, u);
             res.evaluations += 1 + 2 * N;
-        } else {
-            if constexpr (DifferentiableObjective<G, N>) {
-                v = value_and_gradient<N>(g, u, grad);
-                ++res.evaluations;
-            } else {
-                throw std::invalid_argument(
-                    "bfgs: the objective cannot be run on dual numbers and has no gradient(); write it "
-                    "generically over its scalar, or set gradient = gradient_source::finite_differences");
-            }
         }
         ++res.gradient_evaluations;
         if (std::isnan(v)) v = std::numeric_limits<double>::infinity();
@@ -174,5 +187,10 @@ private:
         }
     }
 };
+
+// Exact gradients; a non-differentiable objective is a compile-time error.
+using bfgs = basic_bfgs<gradient_source::automatic>;
+// Central differences by default; any objective.
+using finite_difference_bfgs = basic_bfgs<gradient_source::finite_differences>;
 
 }  // namespace sloop

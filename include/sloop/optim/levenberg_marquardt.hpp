@@ -25,14 +25,19 @@ template <class R, int P>
 concept ResidualFunction = requires(const R& r, const vector<double, P>& x, const vector<dual<double, P>, P>& xd) {
     { r(x) } -> std::convertible_to<Eigen::Matrix<double, Eigen::Dynamic, 1>>;
     { r(xd) } -> std::convertible_to<Eigen::Matrix<dual<double, P>, Eigen::Dynamic, 1>>;
+    // On dual numbers the result must BE dual: a function of plain doubles
+    // also "accepts" a dual vector through Eigen's converting constructor.
+    requires std::same_as<typename std::remove_cvref_t<decltype(r(xd))>::Scalar, dual<double, P>>;
 };
 
 // Marquardt's scaled damping with Nielsen's update of the damping factor
 // (Madsen, Nielsen & Tingleff, "Methods for non-linear least squares
 // problems", DTU 2004, alg. 3.16).
 struct levenberg_marquardt {
-    double tol_step = 1e-10;      // relative step size
-    double tol_cost = 1e-14;      // relative decrease of the cost
+    // Named as in every policy (nelder_mead, bfgs): tol_x on the step, tol_f
+    // on the value (here the cost, half the sum of squared residuals).
+    double tol_x = 1e-10;         // relative step size
+    double tol_f = 1e-14;         // relative decrease of the cost
     long max_iterations = 100;
     double initial_damping = 1e-3;
 
@@ -40,8 +45,8 @@ struct levenberg_marquardt {
     // step NaN, which the step-size test then read as convergence).
     void validate() const {
         constexpr const char* who = "levenberg_marquardt";
-        detail::require_finite_non_negative(who, "tol_step", tol_step, "a finite value >= 0");
-        detail::require_finite_non_negative(who, "tol_cost", tol_cost, "a finite value >= 0");
+        detail::require_finite_non_negative(who, "tol_x", tol_x, "a finite value >= 0");
+        detail::require_finite_non_negative(who, "tol_f", tol_f, "a finite value >= 0");
         if (max_iterations < 0)
             throw detail::parameter_error(who, "max_iterations", static_cast<double>(max_iterations), "a count >= 0");
         if (!(initial_damping > 0.0) || !std::isfinite(initial_damping))
@@ -99,7 +104,7 @@ struct levenberg_marquardt {
                 nu *= 2.0;
                 continue;
             }
-            if (step.norm() <= tol_step * (x.norm() + tol_step)) {
+            if (step.norm() <= tol_x * (x.norm() + tol_x)) {
                 if (last_trial_non_finite) {
                     res.reason = stop_reason::line_search_failed;
                 } else {
@@ -135,7 +140,7 @@ struct levenberg_marquardt {
                     g = g_trial;
                     mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
                     nu = 2.0;
-                    if (decrease <= tol_cost * cost) {
+                    if (decrease <= tol_f * cost) {
                         res.reason = stop_reason::tolerance;
                         res.converged = true;
                         break;

@@ -9,12 +9,13 @@
 
 namespace sloop {
 
-struct wolfe_options {
+struct wolfe_line_search_options {
     double c1 = 1e-4;  // sufficient decrease
     double c2 = 0.9;   // curvature (0.9 is the usual choice for quasi-Newton)
     double max_step = 1e10;
     int max_evaluations = 40;
 };
+using wolfe_options [[deprecated("use wolfe_line_search_options")]] = wolfe_line_search_options;
 
 struct line_point {
     double step = 0.0;
@@ -52,7 +53,7 @@ inline double safeguarded_cubic(const line_point& a, const line_point& b) {
 // phi(step) -> line_point {step, value, slope}; phi0 is the point at step 0
 // with phi0.slope < 0; first is the first trial step.
 template <class Phi>
-line_search_result wolfe_line_search(const Phi& phi, const line_point& phi0, double first, const wolfe_options& o = {}) {
+line_search_result wolfe_line_search(const Phi& phi, const line_point& phi0, double first, const wolfe_line_search_options& o = {}) {
     line_search_result r;
     r.best = phi0;
     const auto sufficient = [&](const line_point& p) { return p.value <= phi0.value + o.c1 * p.step * phi0.slope; };

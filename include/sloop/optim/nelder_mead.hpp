@@ -62,14 +62,20 @@ struct nelder_mead {
     }
 
 private:
+    // The simplex spans the free coordinates only: one whose bounds are
+    // equal (a gain held fixed) gets no edge, since a zero edge would make
+    // two vertices coincide and the simplex flat from the start. With n
+    // free coordinates the simplex has n + 1 vertices, v[0..n].
     template <int N>
     struct simplex {
         std::array<vector<double, N>, N + 1> v;
         std::array<double, N + 1> f;
+        int n = N;
+        std::array<int, static_cast<std::size_t>(N)> free{};  // the free coordinates, first n used
 
         // Insertion sort: after one step only the replaced vertex is out of place.
         void order() {
-            for (int i = 1; i <= N; ++i) {
+            for (int i = 1; i <= n; ++i) {
                 const vector<double, N> vi = v[i];
                 const double fi = f[i];
                 int j = i - 1;
@@ -84,22 +90,31 @@ private:
         }
         [[nodiscard]] double size() const {
             double s = 0.0;
-            for (int i = 1; i <= N; ++i) s = std::max(s, (v[i] - v[0]).cwiseAbs().maxCoeff());
+            for (int i = 1; i <= n; ++i) s = std::max(s, (v[i] - v[0]).cwiseAbs().maxCoeff());
             return s;
         }
         [[nodiscard]] double spread() const {
             double s = 0.0;
-            for (int i = 1; i <= N; ++i) s = std::max(s, std::abs(f[i] - f[0]));
+            for (int i = 1; i <= n; ++i) s = std::max(s, std::abs(f[i] - f[0]));
             return std::isfinite(s) ? s : std::numeric_limits<double>::infinity();
         }
-        // |det(edges)| / product of edge lengths: 0 for a flat simplex, which
-        // can no longer move in some direction (the failure McKinnon showed).
+        // |det(edges)| / product of edge lengths over the free coordinates: 0
+        // for a flat simplex, which can no longer move in some direction (the
+        // failure McKinnon showed).
         [[nodiscard]] double flatness() const {
-            matrix<double, N, N> e;
+            if constexpr (N == 1) {
+                return v[1](0) != v[0](0) ? 1.0 : 0.0;  // a segment is flat only when it has no length
+            }
+            matrix<double, N, N> e = matrix<double, N, N>::Identity();
             double prod = 1.0;
-            for (int i = 0; i < N; ++i) {
-                e.col(i) = v[i + 1] - v[0];
-                const double len = e.col(i).norm();
+            for (int i = 0; i < n; ++i) {
+                double len2 = 0.0;
+                for (int k = 0; k < n; ++k) {
+                    const int c = free[static_cast<std::size_t>(k)];
+                    e(k, i) = v[i + 1](c) - v[0](c);
+                    len2 += e(k, i) * e(k, i);
+                }
+                const double len = std::sqrt(len2);
                 if (len == 0.0) return 0.0;
                 prod *= len;
             }
@@ -114,19 +129,21 @@ private:
         return x(i) != 0.0 ? relative_step * std::abs(x(i)) : absolute_step;
     }
 
-    // Vertices x + edge_i e_i, turned inward when they would leave the box.
+    // Vertices x + edge_i e_i over the free coordinates, turned inward when
+    // they would leave the box.
     template <class F, int N>
     void build(simplex<N>& s, const vector<double, N>& x, double fx, const box<N>& b, const F& eval) const {
         s.v[0] = x;
         s.f[0] = fx;
-        for (int i = 0; i < N; ++i) {
+        for (int k = 0; k < s.n; ++k) {
+            const int i = s.free[static_cast<std::size_t>(k)];
             const double h = edge(x, b, i);
             vector<double, N> y = x;
             y(i) = x(i) + h;
             if (y(i) > b.upper(i)) y(i) = x(i) - h;
             y = b.project(y);
-            s.v[i + 1] = y;
-            s.f[i + 1] = eval(y);
+            s.v[k + 1] = y;
+            s.f[k + 1] = eval(y);
         }
         s.order();
     }
@@ -139,8 +156,12 @@ private:
             const double y = static_cast<double>(f(x));
             return std::isnan(y) ? std::numeric_limits<double>::infinity() : y;  // NaN ranks as +inf
         };
-        const coefficients c = coefficients_for(N);
         simplex<N> s;
+        s.n = 0;
+        for (int i = 0; i < N; ++i)
+            if (!(b.lower(i) == b.upper(i))) s.free[static_cast<std::size_t>(s.n++)] = i;
+        const int n = s.n;
+        const coefficients c = coefficients_for(std::max(n, 1));
         build(s, x0, eval(x0), b, eval);
         double f_at_restart = s.f[0];
 
@@ -157,13 +178,14 @@ private:
                 // No finite vertex: the search has nowhere to go.
                 return finish(false, stop_reason::non_finite_start);
             }
+            if (n == 0) return finish(true, stop_reason::tolerance);  // every coordinate is fixed
             const bool collapsed = s.size() <= tol_x && s.spread() <= tol_f;
-            const bool flat = !collapsed && res.iterations % (N + 1) == N && s.flatness() < 1e-12;
+            const bool flat = !collapsed && res.iterations % (n + 1) == n && s.flatness() < 1e-12;
             if (collapsed || flat) {
                 // A restart that improved the best value more than tol_f earns another.
                 const bool worth = res.restarts == 0 || f_at_restart - s.f[0] > tol_f || flat;
                 if (res.restarts >= max_restarts || !worth) return finish(collapsed, stop_reason::tolerance);
-                if (res.evaluations + N > max_evaluations) return finish(false, stop_reason::max_evaluations);
+                if (res.evaluations + n > max_evaluations) return finish(false, stop_reason::max_evaluations);
                 ++res.restarts;
                 f_at_restart = s.f[0];
                 const vector<double, N> best = s.v[0];
@@ -175,9 +197,9 @@ private:
             ++res.iterations;
 
             vector<double, N> centroid = vector<double, N>::Zero();
-            for (int i = 0; i < N; ++i) centroid += s.v[i];
-            centroid /= static_cast<double>(N);
-            const vector<double, N>& worst = s.v[N];
+            for (int i = 0; i < n; ++i) centroid += s.v[i];
+            centroid /= static_cast<double>(n);
+            const vector<double, N> worst = s.v[n];
 
             const vector<double, N> xr = b.project(centroid + c.reflection * (centroid - worst));
             const double fr = eval(xr);
@@ -186,36 +208,36 @@ private:
                     b.project(centroid + c.reflection * c.expansion * (centroid - worst));
                 const double fe = eval(xe);
                 if (fe < fr) {
-                    s.v[N] = xe;
-                    s.f[N] = fe;
+                    s.v[n] = xe;
+                    s.f[n] = fe;
                 } else {
-                    s.v[N] = xr;
-                    s.f[N] = fr;
+                    s.v[n] = xr;
+                    s.f[n] = fr;
                 }
-            } else if (fr < s.f[N - 1]) {
-                s.v[N] = xr;
-                s.f[N] = fr;
+            } else if (fr < s.f[n - 1]) {
+                s.v[n] = xr;
+                s.f[n] = fr;
             } else {
                 bool shrink = true;
-                if (fr < s.f[N]) {  // outside contraction
+                if (fr < s.f[n]) {  // outside contraction
                     const vector<double, N> xc = b.project(centroid + c.contraction * (xr - centroid));
                     const double fc = eval(xc);
                     if (fc <= fr) {
-                        s.v[N] = xc;
-                        s.f[N] = fc;
+                        s.v[n] = xc;
+                        s.f[n] = fc;
                         shrink = false;
                     }
                 } else {  // inside contraction
                     const vector<double, N> xc = b.project(centroid + c.contraction * (worst - centroid));
                     const double fc = eval(xc);
-                    if (fc < s.f[N]) {
-                        s.v[N] = xc;
-                        s.f[N] = fc;
+                    if (fc < s.f[n]) {
+                        s.v[n] = xc;
+                        s.f[n] = fc;
                         shrink = false;
                     }
                 }
                 if (shrink) {
-                    for (int i = 1; i <= N; ++i) {
+                    for (int i = 1; i <= n; ++i) {
                         s.v[i] = b.project(s.v[0] + c.shrink * (s.v[i] - s.v[0]));
                         s.f[i] = eval(s.v[i]);
                     }

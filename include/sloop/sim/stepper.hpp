@@ -2,11 +2,13 @@
 // How the loop advances a plant over one controller sample with its input
 // held: exactly (zero-order hold) for a linear plant, by fixed-step RK4 with
 // sub-steps for any other plant, or by the plant's own sampled(dt) when it
-// provides one (a plant that knows a better way to step itself).
+// provides one (a plant that knows a better way to step itself). A discrete
+// plant is advanced by its own recursion, once per sample, at its own dt.
 
 #include <sloop/core/concepts.hpp>
 #include <sloop/sim/discretize.hpp>
 
+#include <cmath>
 #include <type_traits>
 
 namespace sloop {
@@ -66,13 +68,59 @@ struct rk4_stepper {
     }
 };
 
+// A discrete plant of any kind: one next() per controller sample.
+template <class K, DiscretePlant P>
+struct discrete_stepper {
+    using scalar_type = K;
+    using state_type = typename P::state_type;
+    P plant;
+
+    [[nodiscard]] state_type initial_state() const { return plant.initial_state(); }
+    [[nodiscard]] auto output(const state_type& x, const vector<K, P::inputs>& u) const { return plant.output(x, u); }
+    void advance(state_type& x, const vector<K, P::inputs>& u) const { x = plant.next(x, u); }
+};
+
+namespace detail {
+// The exact stepper of a discrete linear model (A, B, C, D), on scalar K.
+template <class K, class M>
+[[nodiscard]] auto zoh_stepper_of(const M& d) {
+    using S = std::remove_cvref_t<decltype(d.A)>;
+    constexpr int Nx = S::RowsAtCompileTime;
+    constexpr int Nu = std::remove_cvref_t<decltype(d.B)>::ColsAtCompileTime;
+    constexpr int Ny = std::remove_cvref_t<decltype(d.C)>::RowsAtCompileTime;
+    return zoh_stepper<K, Nx, Nu, Ny>{d.A.template cast<K>(), d.B.template cast<K>(), d.C.template cast<K>(),
+                                      d.D.template cast<K>(), !d.D.isZero(0.0)};
+}
+
+// A discrete plant runs only at its own sample time: anything else would
+// silently rescale time. Equal to 1e-9 relative (a dt read back from a file).
+template <DiscretePlant P>
+void require_plant_sample_time(const P& p, double dt) {
+    const double own = static_cast<double>(value_of(p.dt));
+    if (!(std::abs(own - dt) <= 1e-9 * std::abs(own)))
+        throw parameter_error("run", "dt", dt,
+                              "the discrete plant's own sample time, dt = " + format_number(own) +
+                                  " s (run the loop at that dt, or convert the plant with d2c and zoh)");
+}
+}  // namespace detail
+
 template <class P, class S>
 concept SelfSampling = requires(const P& p, S dt) { p.sampled(dt); };
 
 // The stepper for plant p at sample time dt, running on scalar K.
-template <class K, Plant P>
+template <class K, LoopPlant P>
 [[nodiscard]] auto make_stepper(const P& p, double dt, rk4_options opt = {}) {
-    if constexpr (SelfSampling<P, double>) {
+    if constexpr (DiscretePlant<P>) {
+        detail::require_plant_sample_time(p, dt);
+        if constexpr (HasStateSpaceMatrices<P>) {
+            return detail::zoh_stepper_of<K>(p);
+        } else {
+            static_assert(std::is_same_v<scalar_t<P>, K> || requires { p.template cast<K>(); },
+                          "make_stepper: a discrete plant on another scalar must provide cast<K>()");
+            const auto& q = cast_scalar<K>(p);
+            return discrete_stepper<K, std::remove_cvref_t<decltype(q)>>{q};
+        }
+    } else if constexpr (SelfSampling<P, double>) {
         // A self-sampling plant on another scalar is asked for a stepper on K.
         if constexpr (std::is_same_v<scalar_t<P>, K>)
             return p.sampled(dt);
@@ -81,17 +129,15 @@ template <class K, Plant P>
     } else if constexpr (LinearPlant<P>) {
         using S = scalar_t<P>;
         const state_space<S, P::states, P::inputs, P::outputs> ss{p.A, p.B, p.C, p.D};
-        const auto d = zoh(ss, S(dt));
-        return zoh_stepper<K, P::states, P::inputs, P::outputs>{d.A.template cast<K>(), d.B.template cast<K>(),
-                                                                d.C.template cast<K>(), d.D.template cast<K>(),
-                                                                !d.D.isZero(0.0)};
+        return detail::zoh_stepper_of<K>(zoh(ss, S(dt)));
     } else {
         static_assert(std::is_same_v<scalar_t<P>, K> || requires { p.template cast<K>(); },
                       "make_stepper: a nonlinear plant on another scalar must provide cast<K>()");
         const auto& q = cast_scalar<K>(p);
         using Q = std::remove_cvref_t<decltype(q)>;
-        const int n = opt.substeps < 1 ? 1 : opt.substeps;
-        return rk4_stepper<K, Q>{q, K(dt / n), n};
+        if (opt.substeps < 1)
+            throw detail::parameter_error("run", "integrator.substeps", opt.substeps, "at least 1 RK4 step per sample");
+        return rk4_stepper<K, Q>{q, K(dt / opt.substeps), opt.substeps};
     }
 }
 

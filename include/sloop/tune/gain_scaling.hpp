@@ -30,7 +30,8 @@ struct gain_map {
 
     gain_map(const vector<double, N>& lo, const vector<double, N>& hi, gain_scaling s) : lower(lo), upper(hi) {
         for (int i = 0; i < N; ++i) {
-            const std::string at = "[" + std::to_string(i) + "]";
+            // Appended, not "[" + std::string&&: g++ 12 warns falsely on that (-Wrestrict).
+            const std::string at = std::string("[").append(std::to_string(i)).append("]");
             if (!std::isfinite(lo(i))) throw detail::parameter_error("tune", "lower" + at, lo(i), "a finite gain bound");
             if (!std::isfinite(hi(i))) throw detail::parameter_error("tune", "upper" + at, hi(i), "a finite gain bound");
             if (!(lo(i) <= hi(i)))

@@ -8,6 +8,7 @@
 #include <sloop/control/pid.hpp>
 #include <sloop/cost/ise.hpp>
 #include <sloop/loop/closed_loop.hpp>
+#include <sloop/core/tunable.hpp>
 #include <sloop/optim/concepts.hpp>
 #include <sloop/tune/gain_scaling.hpp>
 #include <sloop/tune/sampled_stability.hpp>
@@ -47,15 +48,17 @@ template <class Cost>
 
 template <class C>
 struct tune_result {
-    C controller;               // the start controller with the tuned kp, ki, kd
+    C controller;               // the start controller with the tuned parameters
     double cost = 0.0;          // cost of the tuned loop, in the cost's units
-    double start_cost = 0.0;    // cost of the start gains (the loop's, clamped into the bounds; +inf if infeasible)
+    double start_cost = 0.0;    // cost of the start parameters (the loop's, clamped into the bounds; +inf if infeasible)
     long evaluations = 0;       // cost evaluations, the start's included
     double seconds = 0.0;       // wall time of the whole tuning
     bool converged = false;     // the policy's verdict
     stop_reason reason = stop_reason::tolerance;
 };
 
+// The shape tune took before Tunable: public kp, ki, kd and cast<T>(). Such a
+// controller is tuned over (kp, ki, kd) as before.
 template <class C>
 concept TunablePid = requires(const C& c) {
     c.kp;
@@ -64,34 +67,84 @@ concept TunablePid = requires(const C& c) {
     c.template cast<double>();
 };
 
+// What tune accepts: a Tunable controller, or one of the older TunablePid shape.
+template <class C>
+concept TunableController = Tunable<C> || TunablePid<C>;
+
 namespace detail {
 
-template <class L>
-using tuned_controller_t = decltype(std::declval<const L&>().controller.template cast<double>());
+// One access to the parameters of either shape.
+template <class C>
+struct tunable_access;
 
-// Scaled gains -> the normalized cost J / J_start, on any scalar.
+template <Tunable C>
+struct tunable_access<C> {
+    static constexpr int count = C::parameter_count;
+    static vector<double, count> values(const C& c) {
+        const auto p = c.parameters();
+        vector<double, count> v;
+        for (int i = 0; i < count; ++i) v(i) = value_of(p(i));
+        return v;
+    }
+    template <class S>
+    static auto with(const C& c, const vector<S, count>& p) {
+        return c.with_parameters(p);
+    }
+};
+
+template <class C>
+    requires(!Tunable<C> && TunablePid<C>)
+struct tunable_access<C> {
+    static constexpr int count = 3;
+    static vector<double, 3> values(const C& c) {
+        return vector<double, 3>(value_of(c.kp), value_of(c.ki), value_of(c.kd));
+    }
+    template <class S>
+    static auto with(const C& c, const vector<S, 3>& p) {
+        auto r = c.template cast<S>();
+        r.kp = p(0);
+        r.ki = p(1);
+        r.kd = p(2);
+        return r;
+    }
+};
+
+template <class L>
+using tuned_access = tunable_access<typename L::controller_type>;
+
+template <class L>
+using tuned_controller_t =
+    decltype(tuned_access<L>::with(std::declval<const L&>().controller, vector<double, tuned_access<L>::count>{}));
+
+}  // namespace detail
+
+// The bounds' type for a loop: one entry per tunable parameter of its controller.
+template <class L>
+using parameter_vector = vector<double, detail::tuned_access<L>::count>;
+
+namespace detail {
+
+// Scaled parameters -> the normalized cost J / J_start, on any scalar.
 template <class L, class Cost, class Constraint>
 struct gain_objective {
+    static constexpr int N = tuned_access<L>::count;
     const L& loop;
     const Cost& cost;
     const Constraint& feasible;
-    const gain_map<3>& map;
+    const gain_map<N>& map;
     double scale;
 
     template <class S>
-    [[nodiscard]] auto controller(const vector<S, 3>& g) const {
-        auto c = loop.controller.template cast<S>();
-        c.kp = g(0);
-        c.ki = g(1);
-        c.kd = g(2);
-        return c;
+    [[nodiscard]] auto controller(const vector<S, N>& g) const {
+        return tuned_access<L>::with(loop.controller, g);
     }
 
     template <class S>
-    [[nodiscard]] S operator()(const vector<S, 3>& z) const {
-        const vector<S, 3> g = map.to_gains(z);
+    [[nodiscard]] S operator()(const vector<S, N>& z) const {
+        const vector<S, N> g = map.to_gains(z);
         const double inf = std::numeric_limits<double>::infinity();
-        const vector<double, 3> gv(value_of(g(0)), value_of(g(1)), value_of(g(2)));
+        vector<double, N> gv;
+        for (int i = 0; i < N; ++i) gv(i) = value_of(g(i));
         // A policy's non-finite trial point is a rejected candidate, not a
         // bad user parameter: the loop's checks would throw on it.
         if (!all_finite(gv)) return S(inf);
@@ -104,37 +157,39 @@ struct gain_objective {
 
 template <class L, class Cost, class Constraint>
 struct value_only_objective {
+    static constexpr int N = tuned_access<L>::count;
     gain_objective<L, Cost, Constraint> inner;
-    [[nodiscard]] double operator()(const vector<double, 3>& z) const { return inner(z); }
+    [[nodiscard]] double operator()(const vector<double, N>& z) const { return inner(z); }
 };
 
 // Generic: the objective is offered on every scalar (dual numbers included).
 template <bool Generic, class L, class Cost, class Constraint, class Policy>
-auto tune_impl(const L& loop, const Cost& cost, const Policy& policy, const vector<double, 3>& lower,
-               const vector<double, 3>& upper, const tune_options& opt, const Constraint& feasible) {
+auto tune_impl(const L& loop, const Cost& cost, const Policy& policy, const parameter_vector<L>& lower,
+               const parameter_vector<L>& upper, const tune_options& opt, const Constraint& feasible) {
     using C = tuned_controller_t<L>;
+    constexpr int N = tuned_access<L>::count;
+    using vec = vector<double, N>;
     const auto start_time = std::chrono::steady_clock::now();
     // The start loop is the user's: its blocks (start gains, tf, limits) are
     // checked once here, so a bad one is an error and not a cost of +inf.
     loop.validate();
-    const gain_map<3> map(lower, upper, opt.scaling);
-    const box<3> zbox = map.scaled_box();
+    const gain_map<N> map(lower, upper, opt.scaling);
+    const box<N> zbox = map.scaled_box();
 
-    const C c0 = loop.controller.template cast<double>();
-    const vector<double, 3> g0(value_of(c0.kp), value_of(c0.ki), value_of(c0.kd));
+    const vec g0 = tuned_access<L>::values(loop.controller);
     const gain_objective<L, Cost, Constraint> unit{loop, cost, feasible, map, 1.0};
 
     // The start: the loop's gains clamped into the bounds. When those are
     // infeasible (unstable once sampled, say), walk from them towards the
     // lower corner of the box (gains shrinking), then try the centre.
     long evaluations = 0;
-    vector<double, 3> z0 = map.to_scaled(g0);
+    vec z0 = map.to_scaled(g0);
     const double j_start = unit(z0);
     ++evaluations;
     double j0 = j_start;
     const auto usable = [](double j) { return std::isfinite(j) && j > 0.0; };
     for (int k = 1; k <= 12 && !usable(j0); ++k) {
-        const vector<double, 3> z = zbox.lower + (map.to_scaled(g0) - zbox.lower) * std::pow(0.5, k);
+        const vec z = zbox.lower + (map.to_scaled(g0) - zbox.lower) * std::pow(0.5, k);
         j0 = unit(z);
         ++evaluations;
         if (usable(j0)) z0 = z;
@@ -158,7 +213,7 @@ auto tune_impl(const L& loop, const Cost& cost, const Policy& policy, const vect
         res.converged = r.converged;
         res.reason = r.reason;
         // The policy's point is re-checked in the user's units; it must beat the start.
-        const vector<double, 3> g = map.to_gains(vector<double, 3>(r.x));
+        const vec g = map.to_gains(vec(r.x));
         const double j = unit(map.to_scaled(g));
         ++res.evaluations;
         if (std::isfinite(j) && j < res.cost) {
@@ -183,17 +238,19 @@ auto tune_impl(const L& loop, const Cost& cost, const Policy& policy, const vect
 // which gives a gradient policy exact gradients). feasible(loop) -> bool is
 // checked first on the double loop (a stability test).
 template <ClosedLoop L, class Cost, class Policy, class Constraint = no_constraint>
-    requires TunablePid<typename L::controller_type> && Optimizer<Policy, detail::probe_objective, 3> &&
+    requires TunableController<typename L::controller_type> &&
+             Optimizer<Policy, detail::probe_objective, detail::tuned_access<L>::count> &&
              (!std::is_same_v<Cost, horizon<double>>)
-[[nodiscard]] auto tune(const L& loop, const Cost& cost, const Policy& policy, const vector<double, 3>& lower,
-                        const vector<double, 3>& upper, tune_options opt = {}, Constraint feasible = {}) {
+[[nodiscard]] auto tune(const L& loop, const Cost& cost, const Policy& policy, const parameter_vector<L>& lower,
+                        const parameter_vector<L>& upper, tune_options opt = {}, Constraint feasible = {}) {
     return detail::tune_impl<true>(loop, cost, policy, lower, upper, opt, feasible);
 }
 
 template <ClosedLoop L, class Cost, class Policy, class Constraint = no_constraint>
-    requires TunablePid<typename L::controller_type> && Optimizer<Policy, detail::probe_objective, 3>
+    requires TunableController<typename L::controller_type> &&
+             Optimizer<Policy, detail::probe_objective, detail::tuned_access<L>::count>
 [[nodiscard]] auto tune(const L& loop, const value_only_cost<Cost>& cost, const Policy& policy,
-                        const vector<double, 3>& lower, const vector<double, 3>& upper, tune_options opt = {},
+                        const parameter_vector<L>& lower, const parameter_vector<L>& upper, tune_options opt = {},
                         Constraint feasible = {}) {
     return detail::tune_impl<false>(loop, cost.cost, policy, lower, upper, opt, feasible);
 }
@@ -209,17 +266,35 @@ struct both_constraints {
     }
 };
 
+// Bounds of another size than the controller's parameter count: a sentence
+// at compile time (an Eigen vector of any size converts to any other and
+// would only assert at run time).
+template <ClosedLoop L, class Cost, class Policy, class Lo, class Up, class... Rest>
+    requires TunableController<typename L::controller_type> &&
+             (Lo::RowsAtCompileTime != detail::tuned_access<L>::count ||
+              Up::RowsAtCompileTime != detail::tuned_access<L>::count)
+void tune(const L&, const Cost&, const Policy&, const Eigen::MatrixBase<Lo>&, const Eigen::MatrixBase<Up>&, Rest&&...) {
+    static_assert(Lo::RowsAtCompileTime == detail::tuned_access<L>::count &&
+                      Up::RowsAtCompileTime == detail::tuned_access<L>::count,
+                  "tune: lower and upper must have one entry per tunable parameter of the loop's controller "
+                  "(parameter_vector<L>: 3 for a pid, kp, ki, kd; C::parameter_count for a Tunable controller)");
+}
+
 // The sampled ISE over h (the benchmarked kernel), the paper's eq. 8. Around
-// a linear plant the sampled loop must also be stable in the small-signal
+// a linear plant (continuous, or discrete as identified) the sampled loop
+// must also be stable in the small-signal
 // sense (sampled_stability): a saturating drive would otherwise let an
 // unstable loop limit-cycle at a finite cost.
 template <ClosedLoop L, class Policy, class Constraint = no_constraint>
-    requires TunablePid<typename L::controller_type> && Optimizer<Policy, detail::probe_objective, 3>
-[[nodiscard]] auto tune(const L& loop, const horizon<double>& h, const Policy& policy, const vector<double, 3>& lower,
-                        const vector<double, 3>& upper, tune_options opt = {}, Constraint feasible = {}) {
+    requires TunableController<typename L::controller_type> &&
+             Optimizer<Policy, detail::probe_objective, detail::tuned_access<L>::count>
+[[nodiscard]] auto tune(const L& loop, const horizon<double>& h, const Policy& policy, const parameter_vector<L>& lower,
+                        const parameter_vector<L>& upper, tune_options opt = {}, Constraint feasible = {}) {
     h.validate();
     const auto cost = [h](const auto& l) { return ise(l, h); };
-    if constexpr (LinearPlant<typename L::plant_type> && L::plant_type::inputs == 1) {
+    using P = typename L::plant_type;
+    if constexpr ((LinearPlant<P> || LinearDiscretePlant<P>) && P::inputs == 1 &&
+                  std::is_same_v<detail::tuned_controller_t<L>, pid<double>>) {
         const both_constraints<sampled_stability, Constraint> c{sampled_stability{h.dt}, feasible};
         return detail::tune_impl<true>(loop, cost, policy, lower, upper, opt, c);
     } else {
