@@ -4,9 +4,13 @@
 
 #include <sloop/core/types.hpp>
 #include <sloop/core/concepts.hpp>
+#include <sloop/core/tunable.hpp>
 #include <sloop/blocks/state_space.hpp>
 #include <sloop/blocks/static_blocks.hpp>
+#include <sloop/control/filters.hpp>
+#include <sloop/control/lqr.hpp>
 #include <sloop/control/pid.hpp>
+#include <sloop/control/state_feedback.hpp>
 #include <sloop/reference/references.hpp>
 #include <sloop/sim/expm.hpp>
 #include <sloop/sim/discretize.hpp>
