@@ -156,7 +156,7 @@ TEST_CASE("bad weights and unstabilizable systems are refused with a sentence", 
     CHECK_THROWS_WITH((lqr<1, 1>(one, one, one, zero)), Catch::Contains("lqr: R must be positive definite"));
     CHECK_THROWS_WITH((dlqr<1, 1>(one, one, -one, one)), Catch::Contains("dlqr: Q must be positive semidefinite"));
     CHECK_THROWS_WITH((lqr<1, 1>(matrix<double, 1, 1>::Constant(std::nan("")), one, one, one)),
-                      Catch::Contains("lqr: A(0, 0) = nan"));
+                      Catch::Contains("lqr: A(0) = nan, expected a finite entry"));
     // An unstable mode no input reaches: no stabilizing solution.
     matrix<double, 2, 2> A;
     A << 2.0, 0.0, 0.0, -1.0;

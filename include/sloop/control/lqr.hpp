@@ -35,22 +35,11 @@ struct riccati_result {
 
 namespace detail {
 
-template <class Mat>
-void require_finite_matrix(const char* who, const char* name, const Mat& m) {
-    for (int i = 0; i < m.rows(); ++i)
-        for (int j = 0; j < m.cols(); ++j)
-            if (!std::isfinite(m(i, j))) {
-                std::string entry = name;
-                entry.append("(").append(std::to_string(i)).append(", ").append(std::to_string(j)).append(")");
-                throw parameter_error(who, entry, m(i, j), "a finite entry");
-            }
-}
-
 // Q symmetric positive semidefinite, R symmetric positive definite.
 template <int N, int M>
 Eigen::LLT<matrix<double, M, M>> check_weights(const char* who, const matrix<double, N, N>& Q, const matrix<double, M, M>& R) {
-    require_finite_matrix(who, "Q", Q);
-    require_finite_matrix(who, "R", R);
+    require_finite_entries(who, "Q", Q, "a finite entry");
+    require_finite_entries(who, "R", R, "a finite entry");
     const double qs = Q.cwiseAbs().maxCoeff(), rs = R.cwiseAbs().maxCoeff();
     if ((Q - Q.transpose()).cwiseAbs().maxCoeff() > 1e-12 * qs)
         throw std::invalid_argument(std::string(who) + ": Q must be symmetric");
@@ -79,7 +68,8 @@ struct riccati_setup {
     matrix<double, N, N> G;
     riccati_setup(const char* who, const matrix<double, N, N>& A, const matrix<double, N, M>& B,
                   const matrix<double, N, N>& Q, const matrix<double, M, M>& R)
-        : r((require_finite_matrix(who, "A", A), require_finite_matrix(who, "B", B), check_weights<N, M>(who, Q, R))),
+        : r((require_finite_entries(who, "A", A, "a finite entry"), require_finite_entries(who, "B", B, "a finite entry"),
+             check_weights<N, M>(who, Q, R))),
           G(B * r.solve(B.transpose())) {}
 };
 
@@ -174,7 +164,7 @@ template <int N, int M, class Solve>
 [[nodiscard]] riccati_result<N, M> balanced_riccati(const char* who, const matrix<double, N, N>& A,
                                                     const matrix<double, N, M>& B, const matrix<double, N, N>& Q,
                                                     const matrix<double, M, M>& R, Solve solve) {
-    require_finite_matrix(who, "A", A);
+    require_finite_entries(who, "A", A, "a finite entry");
     matrix<double, N, N> Ab = A;
     const vector<double, N> d = balance_matrix(Ab);
     const vector<double, N> di = d.cwiseInverse();
