@@ -10,6 +10,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 namespace sloop {
 
@@ -94,5 +96,17 @@ struct box {
         return u;
     }
 };
+
+namespace detail {
+// The start of a bounded search: the bounds checked, x0 finite, projected
+// into the box. One check for every policy; `who` names the policy.
+template <int N>
+[[nodiscard]] vector<double, N> checked_start(std::string_view who, const vector<double, N>& x0, const box<N>& bounds) {
+    bounds.validate();
+    if (!x0.allFinite())
+        throw std::invalid_argument(std::string(who) + ": the start point has a non-finite coordinate");
+    return bounds.project(x0);
+}
+}  // namespace detail
 
 }  // namespace sloop

@@ -10,6 +10,9 @@
 #include <sloop/optim/result.hpp>
 
 #include <concepts>
+#include <cstddef>
+#include <span>
+#include <stdexcept>
 #include <type_traits>
 
 namespace sloop {
@@ -39,6 +42,30 @@ concept ExplicitGradientObjective = Objective<F, N> && requires(const F& f, cons
 
 template <class F, int N>
 concept DifferentiableObjective = AutoDifferentiableObjective<F, N> || ExplicitGradientObjective<F, N>;
+
+// Evaluates many points in one call (a population's generation, a simplex's
+// first vertices), so that an objective which can run candidates side by
+// side -- in SIMD lanes, on threads, over MPI ranks (parallel/) -- does:
+// f.evaluate_batch(xs, values) writes values[i] = f(xs[i]).
+template <class F, int N>
+concept BatchObjective =
+    Objective<F, N> && requires(const F& f, std::span<const vector<double, N>> xs, std::span<double> values) {
+        f.evaluate_batch(xs, values);
+    };
+
+// What a policy calls for a batch of points: the objective's own
+// evaluate_batch where it has one, one call per point otherwise.
+template <int N, class F>
+    requires Objective<F, N>
+void evaluate_all(const F& f, std::span<const vector<double, N>> xs, std::span<double> values) {
+    if (xs.size() != values.size())
+        throw std::invalid_argument("evaluate_all: values must have one entry per point of xs");
+    if constexpr (BatchObjective<F, N>) {
+        f.evaluate_batch(xs, values);
+    } else {
+        for (std::size_t i = 0; i < xs.size(); ++i) values[i] = static_cast<double>(f(xs[i]));
+    }
+}
 
 // ---- results and policies ----------------------------------------------------
 

@@ -49,9 +49,7 @@ struct nelder_mead {
         requires Objective<F, N>
     [[nodiscard]] optimization_result<N> minimize(const F& f, const vector<double, N>& x0, const box<N>& bounds) const {
         validate();
-        bounds.validate();
-        if (!all_finite(x0)) throw std::invalid_argument("nelder_mead: the start point has a non-finite coordinate");
-        return run<F, N>(f, bounds.project(x0), bounds);
+        return run<F, N>(f, detail::checked_start("nelder_mead", x0, bounds), bounds);
     }
 
     void validate() const {
