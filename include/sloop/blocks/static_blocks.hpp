@@ -38,9 +38,14 @@ namespace detail {
     return std::invalid_argument(m);
 }
 
+// Each check looks at every lane of a lanes<T, N> parameter (N candidates
+// at once) and names the first bad value; a plain scalar has one lane.
 template <class S>
 void require_finite(std::string_view block, std::string_view name, const S& v, std::string_view expected) {
-    if (!is_finite(v)) throw parameter_error(block, name, value_of(v), expected);
+    for (int i = 0; i < lane_count_v<S>; ++i) {
+        const double x = lane_value(v, i);
+        if (!std::isfinite(x)) throw parameter_error(block, name, x, expected);
+    }
 }
 
 // A sample time: finite and > 0 (s). The one check of every function and
@@ -54,7 +59,10 @@ void require_sample_time(std::string_view who, std::string_view name, const S& d
 template <class S>
 void require_finite_non_negative(std::string_view block, std::string_view name, const S& v,
                                  std::string_view expected) {
-    if (!(value_of(v) >= 0.0) || !is_finite(v)) throw parameter_error(block, name, value_of(v), expected);
+    for (int i = 0; i < lane_count_v<S>; ++i) {
+        const double x = lane_value(v, i);
+        if (!(x >= 0.0) || !std::isfinite(x)) throw parameter_error(block, name, x, expected);
+    }
 }
 
 // Every entry of a matrix parameter finite; the message names the entry.
@@ -63,13 +71,15 @@ void require_finite_entries(std::string_view block, std::string_view name, const
                             std::string_view expected) {
     for (Eigen::Index j = 0; j < m.cols(); ++j)
         for (Eigen::Index i = 0; i < m.rows(); ++i)
-            if (!is_finite(m(i, j))) {
+            for (int lane = 0; lane < lane_count_v<typename Derived::Scalar>; ++lane) {
+                const double x = lane_value(m(i, j), lane);
+                if (std::isfinite(x)) continue;
                 std::string entry(name);
                 if (m.cols() == 1)
                     entry.append("(").append(std::to_string(i)).append(")");
                 else
                     entry.append("(").append(std::to_string(i)).append(", ").append(std::to_string(j)).append(")");
-                throw parameter_error(block, entry, value_of(m(i, j)), expected);
+                throw parameter_error(block, entry, x, expected);
             }
 }
 
@@ -86,6 +96,7 @@ struct gain {
     using scalar_type = S;
     static constexpr int inputs = 1;
     static constexpr int outputs = 1;
+    static constexpr bool lane_safe = true;
     S factor = S(1);
 
     [[nodiscard]] vector<S, 1> operator()(const vector<S, 1>& u) const { return u * factor; }
@@ -103,13 +114,14 @@ struct saturation {
     using scalar_type = S;
     static constexpr int inputs = 1;
     static constexpr int outputs = 1;
+    static constexpr bool lane_safe = true;
     S lower = -std::numeric_limits<S>::infinity();
     S upper = std::numeric_limits<S>::infinity();
 
     // Per-sample path: a plain clamp (input_limits() checks the limits once per run).
     [[nodiscard]] vector<S, 1> operator()(const vector<S, 1>& u) const {
         const S x = u(0);
-        return vector<S, 1>::Constant(value_of(x) < value_of(lower) ? lower : (value_of(x) > value_of(upper) ? upper : x));
+        return vector<S, 1>::Constant(clamp_to(x, lower, upper));
     }
     [[nodiscard]] limits<S, 1> input_limits() const {
         validate();
@@ -137,6 +149,7 @@ struct identity {
     using scalar_type = S;
     static constexpr int inputs = N;
     static constexpr int outputs = N;
+    static constexpr bool lane_safe = true;
     [[nodiscard]] vector<S, N> operator()(const vector<S, N>& u) const { return u; }
     [[nodiscard]] limits<S, N> input_limits() const { return {}; }
     [[nodiscard]] sloop::matrix<S, N, N> linear_map() const { return sloop::matrix<S, N, N>::Identity(); }
@@ -156,6 +169,7 @@ struct series_block {
     using scalar_type = scalar_t<First>;
     static constexpr int inputs = First::inputs;
     static constexpr int outputs = Second::outputs;
+    static constexpr bool lane_safe = lane_safe_v<First> && lane_safe_v<Second>;
     First first;
     Second second;
 

@@ -25,6 +25,7 @@ struct pid {
     using scalar_type = S;
     static constexpr int inputs = 1;
     static constexpr int outputs = 1;
+    static constexpr bool lane_safe = true;  // branches are selects: runs on lanes<T, N>
 
     S kp = S(0);
     S ki = S(0);
@@ -57,14 +58,14 @@ struct pid {
                 s.integral += ki * dt * e;
                 break;
             case anti_windup::clamping: {
-                const double push = value_of(ki * e);
-                const bool held = (value_of(u) > value_of(hi) && push > 0.0) ||
-                                  (value_of(u) < value_of(lo) && push < 0.0);
-                if (!held) s.integral += ki * dt * e;
+                // Lane by lane on lanes<T, N>; on a plain scalar the branch it reads as.
+                const S push = ki * e;
+                const auto held = (u > hi && push > S(0)) || (u < lo && push < S(0));
+                add_where(!held, s.integral, S(ki * dt * e));
                 break;
             }
             case anti_windup::back_calculation: {
-                const S applied = value_of(u) > value_of(hi) ? hi : (value_of(u) < value_of(lo) ? lo : u);
+                const S applied = clamp_to(u, lo, hi);
                 s.integral += dt * (ki * e + (applied - u) / effective_tracking_time(dt));
                 break;
             }
@@ -81,16 +82,16 @@ struct pid {
         using std::abs;
         using std::sqrt;
         S t = tracking_time;
-        if (!(value_of(t) > 0.0)) {
-            const bool has_i = value_of(ki) != 0.0 && value_of(kp) != 0.0;
-            if (has_i && value_of(kd) != 0.0)
-                t = sqrt(abs((kp / ki) * (kd / kp)));
-            else if (has_i)
-                t = abs(kp / ki);
-            else
-                t = dt;
+        const auto unset = !(t > S(0));
+        if (any_lane(unset)) {
+            const auto has_i = ki != S(0) && kp != S(0);
+            const auto has_pid = has_i && kd != S(0);
+            // Computed only where some lane needs it: a plain scalar never divides by ki = 0.
+            const S pi = any_lane(has_i) ? S(abs(kp / ki)) : dt;
+            const S full = any_lane(has_pid) ? S(sqrt(abs((kp / ki) * (kd / kp)))) : dt;
+            t = select(unset, select(has_pid, full, select(has_i, pi, dt)), t);
         }
-        return value_of(t) < value_of(dt) ? dt : t;
+        return select(t < dt, dt, t);
     }
 
     // Checked once where a loop or a cost is built, not in step(): the

@@ -17,8 +17,10 @@ typename L::scalar_type integral_cost(const L& loop, const horizon<double>& h, W
     K sum = K(0);
     const bool finite = run(
         loop, h, [&](const sample_t<L>& s) { sum += w(s); }, opt);
-    if (!finite || !is_finite(sum)) return K(std::numeric_limits<double>::infinity());
-    return sum * K(h.dt);
+    const K inf = K(std::numeric_limits<double>::infinity());
+    if (!finite) return inf;
+    // Lane by lane on lanes<T, N>: a lane that diverged has a sum of inf or NaN.
+    return select(finite_mask(sum), K(sum * K(h.dt)), inf);
 }
 }  // namespace detail
 

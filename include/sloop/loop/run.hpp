@@ -30,7 +30,8 @@ struct run_options {
 };
 
 // Runs the loop over the horizon; obs(sample) is called once per sample.
-// Returns false (and stops) as soon as the error is no longer finite.
+// Returns false (and stops) as soon as the error is no longer finite (on
+// lanes<T, N>: in no lane).
 // Throws std::invalid_argument for a bad block parameter or horizon.
 template <ClosedLoop L, class Observer>
 bool run(const L& loop, const horizon<double>& h, Observer&& obs, run_options opt = {}) {
@@ -43,7 +44,10 @@ bool run(const L& loop, const horizon<double>& h, Observer&& obs, run_options op
     const auto stepper = make_stepper<K>(loop.plant, h.dt, opt.integrator);
     const auto& controller = cast_scalar<K>(loop.controller);
     const auto& drive = cast_scalar<K>(loop.drive);
-    const limits<K, Nc> range = drive.input_limits();
+    // The limits on the drive's own scalar, then on K: the same values, and
+    // lanes (N loops at once) never meet the drive's scalar checks.
+    const auto own_range = loop.drive.input_limits();
+    const limits<K, Nc> range{own_range.lower.template cast<K>(), own_range.upper.template cast<K>()};
     const K dt = K(h.dt);
 
     auto x = stepper.initial_state();
@@ -55,7 +59,9 @@ bool run(const L& loop, const horizon<double>& h, Observer&& obs, run_options op
         r(0) = K(loop.reference.value(static_cast<scalar_t<typename L::reference_type>>(t)));
         const vector<K, Ny> y = stepper.output(x, v);
         const vector<K, Ny> e = r - y;
-        if (!is_finite(e(0))) return false;
+        // On lanes the run goes on while any lane is finite; a diverged
+        // lane carries inf or NaN on its own and its cost says so.
+        if (!any_lane(finite_mask(e(0)))) return false;
         const vector<K, Nc> u = controller.step(cs, r, y, dt, range);
         v = drive(u);
         obs(sample<K, Ny, Nc, Nu>{k, K(t), r, y, u, v, e});
