@@ -28,12 +28,51 @@ target_include_directories(sloop INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
+# Optional component sloop::mpi: distributed sweeps (sloop/parallel/mpi.hpp).
+# Created only when MPI is found, so that sloop itself never needs MPI.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  add_library(sloop_mpi INTERFACE)
+  add_library(sloop::mpi ALIAS sloop_mpi)
+  set_target_properties(sloop_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(sloop_mpi INTERFACE sloop MPI::MPI_CXX)
+  message(STATUS "sloop: MPI ${MPI_CXX_VERSION} found, component sloop::mpi available")
+else()
+  message(STATUS "sloop: MPI not found, no component sloop::mpi (install libopenmpi-dev openmpi-bin)")
+endif()
+
+# Optional component sloop::openmp: batched costs on threads
+# (sloop/parallel/batch.hpp, batch_options::threads). Without it a batch
+# runs in the calling thread and asking for more threads is an error.
+find_package(OpenMP COMPONENTS CXX QUIET)
+if(OpenMP_CXX_FOUND)
+  add_library(sloop_openmp INTERFACE)
+  add_library(sloop::openmp ALIAS sloop_openmp)
+  set_target_properties(sloop_openmp PROPERTIES EXPORT_NAME openmp)
+  target_link_libraries(sloop_openmp INTERFACE sloop OpenMP::OpenMP_CXX)
+  message(STATUS "sloop: OpenMP ${OpenMP_CXX_VERSION} found, component sloop::openmp available")
+else()
+  message(STATUS "sloop: OpenMP not found, no component sloop::openmp (batches run on one thread)")
+endif()
+
 if(SLOOP_INSTALL)
   include(CMakePackageConfigHelpers)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(TARGETS sloop EXPORT sloopTargets)
   install(EXPORT sloopTargets NAMESPACE sloop::
           DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/sloop)
+  # A targets file of its own, loaded by sloopConfig.cmake only when the
+  # component mpi is asked for: a plain find_package(sloop) never meets MPI.
+  if(TARGET sloop_mpi)
+    install(TARGETS sloop_mpi EXPORT sloopMpiTargets)
+    install(EXPORT sloopMpiTargets NAMESPACE sloop::
+            DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/sloop)
+  endif()
+  if(TARGET sloop_openmp)
+    install(TARGETS sloop_openmp EXPORT sloopOpenmpTargets)
+    install(EXPORT sloopOpenmpTargets NAMESPACE sloop::
+            DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/sloop)
+  endif()
   configure_package_config_file(cmake/sloopConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/sloopConfig.cmake
     INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/sloop)

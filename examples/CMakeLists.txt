@@ -15,6 +15,9 @@ foreach(src IN LISTS SLOOP_EXAMPLES)
     target_sources(sloop_${name} PRIVATE ${stages})
   endif()
   target_link_libraries(sloop_${name} PRIVATE sloop::sloop)
+  if(name STREQUAL "robust_tuning" AND TARGET sloop::openmp)
+    target_link_libraries(sloop_${name} PRIVATE sloop::openmp)  # its Monte Carlo on every core
+  endif()
   target_compile_definitions(sloop_${name} PRIVATE SLOOP_DATA_DIR="${SLOOP_DATA_DIR}"
                                                   SLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(CLI11_FOUND)
@@ -30,5 +33,15 @@ if(SLOOP_BUILD_TESTS AND TARGET sloop_tutorial)
   add_test(NAME "example: tutorial, data to a tuned loop" COMMAND sloop_tutorial)
   set_tests_properties("example: tutorial, data to a tuned loop" PROPERTIES
     PASS_REGULAR_EXPRESSION "checks: validation fit >= 90 % PASS, order 2 >= order 1 \\+ 2 points PASS, tuning PASS"
+    TIMEOUT 120)
+endif()
+
+# The robust tuning example (docs/parallel.md): its worst case must beat the
+# nominal tuning's on the Monte Carlo plants.
+if(SLOOP_BUILD_TESTS AND TARGET sloop_robust_tuning)
+  add_test(NAME "example: robust tuning beats the nominal tuning's worst case"
+           COMMAND sloop_robust_tuning ${CMAKE_CURRENT_BINARY_DIR}/robust_tuning 1000)
+  set_tests_properties("example: robust tuning beats the nominal tuning's worst case" PROPERTIES
+    PASS_REGULAR_EXPRESSION "checks: worst-case tuning's worst ISE <= the nominal tuning's PASS, within 5 % on the nominal plant PASS"
     TIMEOUT 120)
 endif()

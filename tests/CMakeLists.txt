@@ -33,7 +33,7 @@ if(NOT SLOOP_BUILD_UNIT_TESTS)
 endif()
 foreach(dir IN LISTS SLOOP_TEST_LAYERS)
   get_filename_component(layer ${dir} NAME)
-  if(NOT IS_DIRECTORY ${dir} OR layer MATCHES "^(static|compile_fail|consumer|support|fuzz|layers|main_job)$")
+  if(NOT IS_DIRECTORY ${dir} OR layer MATCHES "^(static|compile_fail|consumer|support|fuzz|layers|main_job|mpi)$")
     continue()
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
@@ -103,12 +103,24 @@ foreach(src IN LISTS SLOOP_FAIL_TESTS)
   set_tests_properties("compile_fail: ${name}_ko" PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
 endforeach()
 
-# Each public header compiles on its own (it includes what it uses).
+# Each public header compiles on its own (it includes what it uses). A header
+# of an optional component needs its dependency on the path: tests/mpi/mpi.cmake
+# checks parallel/mpi.hpp with MPI's include folders.
 file(GLOB_RECURSE SLOOP_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/sloop/*.hpp)
+list(FILTER SLOOP_PUBLIC_HEADERS EXCLUDE REGEX "/include/sloop/parallel/mpi\\.hpp$")
 foreach(header IN LISTS SLOOP_PUBLIC_HEADERS)
   file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR}/include ${header})
   add_test(NAME "headers: ${rel} compiles alone" COMMAND ${SLOOP_SYNTAX_CMD} -x c++ ${header})
 endforeach()
+
+# Distributed sweeps (component sloop::mpi): a program run under mpirun.
+if(TARGET sloop::mpi)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi.cmake)
+else()
+  add_test(NAME "mpi: 2 ranks give the single-process answer"
+           COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: MPI not found (install libopenmpi-dev openmpi-bin)")
+  set_tests_properties("mpi: 2 ranks give the single-process answer" PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+endif()
 
 # The include lines of include/sloop/ follow the layer order of docs/layers.md.
 find_package(Python3 COMPONENTS Interpreter)

@@ -1,6 +1,7 @@
 #pragma once
 // Everything sloop offers, in one include (the optimizers' test problems,
-// optim/test_problems.hpp, are for tests and benchmarks and stay out).
+// optim/test_problems.hpp, are for tests and benchmarks and stay out, and
+// so does parallel/mpi.hpp, which needs MPI: the component sloop::mpi).
 
 #include <sloop/core/types.hpp>
 #include <sloop/core/concepts.hpp>
@@ -48,6 +49,10 @@
 #include <sloop/optim/nelder_mead.hpp>
 #include <sloop/optim/bfgs.hpp>
 #include <sloop/optim/levenberg_marquardt.hpp>
+#include <sloop/optim/random.hpp>
+#include <sloop/optim/differential_evolution.hpp>
+#include <sloop/optim/cma_es.hpp>
+#include <sloop/optim/multi_start.hpp>
 #include <sloop/optim/nnls.hpp>
 #include <sloop/tune/gain_scaling.hpp>
 #include <sloop/tune/sampled_stability.hpp>
@@ -74,3 +79,7 @@
 #include <sloop/ident/refine.hpp>
 #include <sloop/ident/validation.hpp>
 #include <sloop/ident/convert.hpp>
+#include <sloop/core/lanes.hpp>
+#include <sloop/parallel/batch.hpp>
+#include <sloop/parallel/sweeps.hpp>
+#include <sloop/parallel/robust.hpp>

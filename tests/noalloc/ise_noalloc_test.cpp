@@ -71,4 +71,21 @@ TEST_CASE("run with an observer allocates nothing", "[noalloc]") {
     const auto& c = loop.controller;
     CHECK(peak >= sloop_test::converter * 1.5e-6 * (c.kp + c.kd / (c.filter_time + 1e-6)) * (1 - 1e-12));
 }
+TEST_CASE("the batched ISE allocates nothing per candidate group", "[noalloc][parallel]") {
+    const auto loop = paper_loop();
+    const horizon<double> h{.dt = 1e-5, .duration = 0.005};
+    std::vector<vector<double, 3>> cand;
+    for (int i = 0; i < 19; ++i) cand.emplace_back(1.0 + 0.5 * i, 1e3 * i, 0.0);
+    std::vector<double> costs(cand.size());
+    const auto cost = [&](const auto& l) { return ise(l, h); };
+    const auto before = sloop_test::allocations();
+    {
+        malloc_guard g;
+        cost_batch(loop, std::span<const vector<double, 3>>(cand), cost, std::span<double>(costs));
+    }
+    CHECK(sloop_test::allocations() == before);
+    // and the costs are those of the scalar kernel, candidate by candidate
+    for (std::size_t i = 0; i < cand.size(); ++i)
+        CHECK(costs[i] == Approx(ise(loop.with_controller(loop.controller.with_parameters(cand[i])), h)).epsilon(1e-15));
+}
 }  // namespace noalloc_ise_noalloc_test

@@ -65,6 +65,16 @@ struct closed_loop_t {
     [[nodiscard]] closed_loop_t<R2, C, D, P> with_reference(R2 r) const {
         return {std::move(r), controller, drive, plant};
     }
+    // The same loop around another plant of the same sizes (a sampled plant
+    // of a Monte Carlo set, N plants in lanes); checked as closed_loop checks.
+    template <LoopPlant P2>
+    [[nodiscard]] closed_loop_t<R, C, D, P2> with_plant(P2 p) const {
+        static_assert(P2::inputs == P::inputs && P2::outputs == P::outputs,
+                      "with_plant: the new plant must have the inputs and outputs of the loop's plant");
+        closed_loop_t<R, C, D, P2> l{reference, controller, drive, std::move(p)};
+        detail::validate_if_able(l.plant);
+        return l;
+    }
 };
 
 namespace detail {

@@ -16,9 +16,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace sloop {
 
@@ -122,6 +124,14 @@ using tuned_controller_t =
 template <class L>
 using parameter_vector = vector<double, detail::tuned_access<L>::count>;
 
+// A cost that also evaluates many parameter vectors of the loop's
+// controller in one call (parallel/batch.hpp's batched(cost) does, in SIMD
+// lanes and threads): a population policy then evaluates a generation as
+// one batch through the tuning objective's evaluate_batch.
+template <class Cost, class L>
+concept ControllerBatchCost = requires(const Cost& c, const L& l, std::span<const parameter_vector<L>> ps,
+                                       std::span<double> out) { c.evaluate_controllers(l, ps, out); };
+
 namespace detail {
 
 // Scaled parameters -> the normalized cost J / J_start, on any scalar.
@@ -153,6 +163,27 @@ struct gain_objective {
         if (!is_finite(j)) return S(inf);
         return j / scale;
     }
+
+    // The same values for many points, the feasible ones costed in one call.
+    void evaluate_batch(std::span<const vector<double, N>> zs, std::span<double> values) const
+        requires ControllerBatchCost<Cost, L>
+    {
+        const double inf = std::numeric_limits<double>::infinity();
+        std::vector<vector<double, N>> gains;
+        std::vector<std::size_t> where;
+        gains.reserve(zs.size());
+        where.reserve(zs.size());
+        for (std::size_t i = 0; i < zs.size(); ++i) {
+            const vector<double, N> g = map.to_gains(zs[i]);
+            values[i] = inf;
+            if (!all_finite(g) || !feasible(loop.with_controller(controller(g)))) continue;
+            gains.push_back(g);
+            where.push_back(i);
+        }
+        std::vector<double> j(gains.size());
+        cost.evaluate_controllers(loop, std::span<const vector<double, N>>(gains), std::span<double>(j));
+        for (std::size_t k = 0; k < j.size(); ++k) values[where[k]] = std::isfinite(j[k]) ? j[k] / scale : inf;
+    }
 };
 
 template <class L, class Cost, class Constraint>
@@ -160,6 +191,11 @@ struct value_only_objective {
     static constexpr int N = tuned_access<L>::count;
     gain_objective<L, Cost, Constraint> inner;
     [[nodiscard]] double operator()(const vector<double, N>& z) const { return inner(z); }
+    void evaluate_batch(std::span<const vector<double, N>> zs, std::span<double> values) const
+        requires ControllerBatchCost<Cost, L>
+    {
+        inner.evaluate_batch(zs, values);
+    }
 };
 
 // Generic: the objective is offered on every scalar (dual numbers included).
