@@ -26,7 +26,7 @@ option(SLOOP_BUILD_UNIT_TESTS "build the Catch2 test executables of tests/<layer
 # Measured on tests/ident under ASan and UBSan: 188 s of CPU as one unit
 # against 290 s as five (docs/performance.md).
 option(SLOOP_UNITY_TESTS "compile each layer's tests in batches of a few files" ON)
-set(SLOOP_UNITY_TESTS_BATCH 8 CACHE STRING "test files per unity batch (0: the whole layer)")
+set(SLOOP_UNITY_TESTS_BATCH 6 CACHE STRING "test files per unity batch (0: the whole layer)")
 file(GLOB SLOOP_TEST_LAYERS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 if(NOT SLOOP_BUILD_UNIT_TESTS)
   set(SLOOP_TEST_LAYERS "")

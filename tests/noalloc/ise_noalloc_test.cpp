@@ -72,20 +72,39 @@ TEST_CASE("run with an observer allocates nothing", "[noalloc]") {
     CHECK(peak >= sloop_test::converter * 1.5e-6 * (c.kp + c.kd / (c.filter_time + 1e-6)) * (1 - 1e-12));
 }
 TEST_CASE("the batched ISE allocates nothing per candidate group", "[noalloc][parallel]") {
+    // This loop's PWM holds a duty sequence (a std::vector): the batch copies
+    // the loop once into its worker, and every group then only writes gains.
     const auto loop = paper_loop();
     const horizon<double> h{.dt = 1e-5, .duration = 0.005};
-    std::vector<vector<double, 3>> cand;
-    for (int i = 0; i < 19; ++i) cand.emplace_back(1.0 + 0.5 * i, 1e3 * i, 0.0);
-    std::vector<double> costs(cand.size());
     const auto cost = [&](const auto& l) { return ise(l, h); };
+    const auto allocations_for = [&](int n) {
+        std::vector<vector<double, 3>> cand;
+        for (int i = 0; i < n; ++i) cand.emplace_back(1.0 + 0.5 * i, 1e3 * i, 0.0);
+        std::vector<double> costs(cand.size());
+        const auto before = sloop_test::allocations();
+        {
+            malloc_guard g;
+            cost_batch(loop, std::span<const vector<double, 3>>(cand), cost, std::span<double>(costs));
+        }
+        const auto used = sloop_test::allocations() - before;
+        // and the costs are those of the scalar kernel, candidate by candidate
+        for (std::size_t i = 0; i < cand.size(); ++i)
+            CHECK(costs[i] == Approx(ise(loop.with_controller(loop.controller.with_parameters(cand[i])), h)).epsilon(1e-15));
+        return used;
+    };
+    const auto for_3_groups = allocations_for(19);
+    const auto for_6_groups = allocations_for(43);
+    CHECK(for_3_groups == for_6_groups);  // none per group
+    CHECK(for_3_groups == 1);             // the worker's copy of the duty sequence
+    // A loop whose blocks hold no heap memory: no allocation at all.
+    const auto plain = sloop_test::scenario_b_loop();
+    std::vector<vector<double, 3>> cand(20, vector<double, 3>(2.0, 5e3, 0.0));
+    std::vector<double> costs(cand.size());
     const auto before = sloop_test::allocations();
     {
         malloc_guard g;
-        cost_batch(loop, std::span<const vector<double, 3>>(cand), cost, std::span<double>(costs));
+        cost_batch(plain, std::span<const vector<double, 3>>(cand), cost, std::span<double>(costs));
     }
     CHECK(sloop_test::allocations() == before);
-    // and the costs are those of the scalar kernel, candidate by candidate
-    for (std::size_t i = 0; i < cand.size(); ++i)
-        CHECK(costs[i] == Approx(ise(loop.with_controller(loop.controller.with_parameters(cand[i])), h)).epsilon(1e-15));
 }
 }  // namespace noalloc_ise_noalloc_test

@@ -7,6 +7,7 @@
 #include <sloop/control/pid.hpp>
 #include <sloop/core/dual.hpp>
 #include <sloop/cost/ise.hpp>
+#include <sloop/loop/small_signal.hpp>
 #include <sloop/optim/differential_evolution.hpp>
 #include <sloop/optim/nelder_mead.hpp>
 #include <sloop/parallel/robust.hpp>
@@ -251,6 +252,33 @@ TEST_CASE("tune with a batched cost: each generation is one batch, and the searc
     for (int k = 0; k < 3; ++k) CHECK(close(fast.controller.parameters()(k), plain.controller.parameters()(k), lane_tol * 1e3));
     CHECK(close(fast.cost, plain.cost, lane_tol * 1e3));
     CHECK(fast.cost <= fast.start_cost);
+}
+
+TEST_CASE("stability_map on threads: the serial map, point for point", "[parallel][sweeps]") {
+    // A PI (kd = 0): continuous, stable on the whole grid; sampled at 100
+    // kHz, stable on a third of it (a map with its boundary inside).
+    const auto loop = small_signal_loop(sloop_test::scenario_b_loop(sloop_test::scenario_b_pid(2.0, 8.0, 0.0)));
+    std::vector<double> kp, ki;
+    for (int i = 0; i < 9; ++i) kp.push_back(2.5 * i);
+    for (int i = 0; i < 7; ++i) ki.push_back(4e3 * i);
+    for (double dt : {0.0, 1e-5}) {
+        const auto serial = stability_map(loop, &pid<double>::kp, kp, &pid<double>::ki, ki, dt);
+        const int threads = batch_threads_available() ? 2 : 1;
+        const auto threaded = stability_map(loop, &pid<double>::kp, kp, &pid<double>::ki, ki, dt, {.threads = threads});
+        REQUIRE(threaded.size() == serial.size());
+        int stable = 0;
+        for (std::size_t i = 0; i < serial.size(); ++i) {
+            REQUIRE(threaded[i].g1 == serial[i].g1);
+            REQUIRE(threaded[i].g2 == serial[i].g2);
+            REQUIRE(threaded[i].stable == serial[i].stable);
+            stable += serial[i].stable ? 1 : 0;
+        }
+        INFO("dt " << dt << ": " << stable << " of " << serial.size() << " points stable");
+        CHECK(stable > 0);
+        if (dt > 0.0) CHECK(stable < static_cast<int>(serial.size()));  // the sampled map crosses the boundary
+    }
+    REQUIRE_THROWS_WITH(stability_map(loop, &pid<double>::kp, kp, &pid<double>::kp, ki, 0.0, {}),
+                        Catch::Contains("two different gains"));
 }
 
 }  // namespace parallel_sweeps_test

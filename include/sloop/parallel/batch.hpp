@@ -76,22 +76,37 @@ inline void require_batch_sizes(std::string_view who, std::size_t candidates, st
                                     " entries, expected one per candidate (" + std::to_string(candidates) + ")");
 }
 
-// groups(g) for g in [0, n_groups), on the threads asked for. The first
-// exception thrown by a group is rethrown here once every thread is done.
-template <class Group>
-void for_each_group(long long n_groups, const batch_options& opt, Group&& group) {
+// Runs every group g in [0, n_groups) on the threads asked for. Each thread
+// first makes its worker, make_worker(), then calls worker(g) for its
+// groups: the worker holds the thread's own copy of the loop, so that a
+// group only writes parameters into it (copying a loop may allocate: a PWM's
+// duty sequence). The first exception thrown is rethrown here once every
+// thread is done.
+template <class MakeWorker>
+void for_each_group(long long n_groups, const batch_options& opt, const MakeWorker& make_worker) {
+    if (n_groups < 1) return;
     if (opt.threads == 1 || n_groups < 2) {
-        for (long long g = 0; g < n_groups; ++g) group(g);
+        auto worker = make_worker();
+        for (long long g = 0; g < n_groups; ++g) worker(g);
         return;
     }
 #ifdef _OPENMP
     std::exception_ptr failure;
     const int threads = opt.threads == 0 ? omp_get_max_threads() : opt.threads;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (long long g = 0; g < n_groups; ++g) {
+#pragma omp parallel num_threads(threads)
+    {
         try {
-            group(g);
-        } catch (...) {
+            auto worker = make_worker();
+#pragma omp for schedule(dynamic, 1)
+            for (long long g = 0; g < n_groups; ++g) {
+                try {
+                    worker(g);
+                } catch (...) {
+#pragma omp critical(sloop_batch_failure)
+                    if (!failure) failure = std::current_exception();
+                }
+            }
+        } catch (...) {  // the worker could not be made: this thread's share is not done
 #pragma omp critical(sloop_batch_failure)
             if (!failure) failure = std::current_exception();
         }
@@ -130,24 +145,31 @@ void cost_batch(const L& loop, std::span<const parameters_of<typename L::control
                                       candidates[i](k), "a finite parameter value");
     const auto n = static_cast<long long>(candidates.size());
     const auto finite_or_inf = [](double j) { return std::isfinite(j) ? j : std::numeric_limits<double>::infinity(); };
+    if (n == 0) return;
     if constexpr (detail::loop_is_lane_safe<L> && W > 1) {
         using K = lanes<double, W>;
-        detail::for_each_group((n + W - 1) / W, opt, [&](long long g) {
-            const long long first = g * W;
-            const int used = static_cast<int>(std::min<long long>(W, n - first));
-            vector<K, P> p;
-            for (int k = 0; k < P; ++k)
-                for (int lane = 0; lane < W; ++lane)  // a short last group repeats its last candidate
-                    p(k).set(lane, candidates[static_cast<std::size_t>(first + std::min(lane, used - 1))](k));
-            const K j = cost(loop.with_controller(loop.controller.with_parameters(p)));
-            for (int lane = 0; lane < used; ++lane)
-                costs[static_cast<std::size_t>(first + lane)] = finite_or_inf(j[lane]);
+        detail::for_each_group((n + W - 1) / W, opt, [&] {
+            auto lane_loop = loop.with_controller(loop.controller.with_parameters(vector<K, P>(vector<K, P>::Zero())));
+            return [&, lane_loop = std::move(lane_loop)](long long g) mutable {
+                const long long first = g * W;
+                const int used = static_cast<int>(std::min<long long>(W, n - first));
+                vector<K, P> p;
+                for (int k = 0; k < P; ++k)
+                    for (int lane = 0; lane < W; ++lane)  // a short last group repeats its last candidate
+                        p(k).set(lane, candidates[static_cast<std::size_t>(first + std::min(lane, used - 1))](k));
+                lane_loop.controller = loop.controller.with_parameters(p);
+                const K j = cost(std::as_const(lane_loop));
+                for (int lane = 0; lane < used; ++lane)
+                    costs[static_cast<std::size_t>(first + lane)] = finite_or_inf(j[lane]);
+            };
         });
     } else {
-        detail::for_each_group(n, opt, [&](long long i) {
-            const auto& c = candidates[static_cast<std::size_t>(i)];
-            costs[static_cast<std::size_t>(i)] =
-                finite_or_inf(static_cast<double>(cost(loop.with_controller(loop.controller.with_parameters(c)))));
+        detail::for_each_group(n, opt, [&] {
+            auto one = loop.with_controller(loop.controller.with_parameters(candidates[0]));
+            return [&, one = std::move(one)](long long i) mutable {
+                one.controller = loop.controller.with_parameters(candidates[static_cast<std::size_t>(i)]);
+                costs[static_cast<std::size_t>(i)] = finite_or_inf(static_cast<double>(cost(std::as_const(one))));
+            };
         });
     }
 }

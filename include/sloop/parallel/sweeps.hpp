@@ -6,8 +6,9 @@
 //   spread, quantiles, worst), the sampler called with the plant's index so
 //   that the answer does not depend on the thread count;
 // - cost_map: a cost over a grid of two controller parameters, the
-//   companion of analysis/stability_map.
+//   companion of analysis/stability_map, which runs here on threads too.
 
+#include <sloop/analysis/stability_map.hpp>
 #include <sloop/parallel/batch.hpp>
 #include <sloop/sim/discretize.hpp>
 #include <sloop/sim/stepper.hpp>
@@ -97,22 +98,28 @@ void plant_batch(const L& loop, std::span<const typename L::plant_type> plants, 
     detail::require_batch_sizes("plant_batch", plants.size(), costs.size());
     detail::require_batch_options("plant_batch", opt);
     const auto n = static_cast<long long>(plants.size());
+    if (n == 0) return;
     if constexpr (detail::PackablePlant<P> && detail::loop_is_lane_safe<L> && W > 1) {
-        detail::for_each_group((n + W - 1) / W, opt, [&](long long g) {
-            const long long first = g * W;
-            const int used = static_cast<int>(std::min<long long>(W, n - first));
-            plant_lanes<W, P::states, P::inputs, P::outputs> packed;
-            for (int lane = 0; lane < W; ++lane)  // a short last group repeats its last plant
-                packed.plants[static_cast<std::size_t>(lane)] =
-                    plants[static_cast<std::size_t>(first + std::min(lane, used - 1))];
-            const auto j = cost(loop.with_plant(packed));
-            for (int lane = 0; lane < used; ++lane)
-                costs[static_cast<std::size_t>(first + lane)] = detail::finite_or_inf(j[lane]);
+        detail::for_each_group((n + W - 1) / W, opt, [&] {
+            auto lane_loop = loop.with_plant(plant_lanes<W, P::states, P::inputs, P::outputs>{});
+            return [&, lane_loop = std::move(lane_loop)](long long g) mutable {
+                const long long first = g * W;
+                const int used = static_cast<int>(std::min<long long>(W, n - first));
+                for (int lane = 0; lane < W; ++lane)  // a short last group repeats its last plant
+                    lane_loop.plant.plants[static_cast<std::size_t>(lane)] =
+                        plants[static_cast<std::size_t>(first + std::min(lane, used - 1))];
+                const auto j = cost(std::as_const(lane_loop));
+                for (int lane = 0; lane < used; ++lane)
+                    costs[static_cast<std::size_t>(first + lane)] = detail::finite_or_inf(j[lane]);
+            };
         });
     } else {
-        detail::for_each_group(n, opt, [&](long long i) {
-            costs[static_cast<std::size_t>(i)] = detail::finite_or_inf(
-                static_cast<double>(cost(loop.with_plant(plants[static_cast<std::size_t>(i)]))));
+        detail::for_each_group(n, opt, [&] {
+            auto one = loop;
+            return [&, one = std::move(one)](long long i) mutable {
+                one.plant = plants[static_cast<std::size_t>(i)];
+                costs[static_cast<std::size_t>(i)] = detail::finite_or_inf(static_cast<double>(cost(std::as_const(one))));
+            };
         });
     }
 }
@@ -231,6 +238,25 @@ template <int W = 8, ClosedLoop L, class Cost>
     cost_map_result r{parameter1, parameter2, values1, values2, {}};
     r.costs = cost_batch<W>(loop, std::span<const parameters_of<C>>(grid), cost, opt);
     return r;
+}
+
+// analysis/stability_map with its rows (values2) on the threads of opt:
+// the same points in the same order, whatever the thread count.
+template <class L>
+[[nodiscard]] std::vector<stability_point> stability_map(const L& loop, double pid<double>::*g1,
+                                                         const std::vector<double>& values1, double pid<double>::*g2,
+                                                         const std::vector<double>& values2, double dt,
+                                                         batch_options opt) {
+    detail::require_batch_options("stability_map", opt);
+    (void)stability_map(loop, g1, std::vector<double>{}, g2, std::vector<double>{}, dt);  // its argument checks
+    std::vector<stability_point> out(values1.size() * values2.size());
+    detail::for_each_group(static_cast<long long>(values2.size()), opt, [&] {
+        return [&](long long r) {
+            const auto row = stability_map(loop, g1, values1, g2, std::vector<double>{values2[static_cast<std::size_t>(r)]}, dt);
+            std::copy(row.begin(), row.end(), out.begin() + r * static_cast<long long>(values1.size()));
+        };
+    });
+    return out;
 }
 
 }  // namespace sloop
