@@ -2,8 +2,9 @@
 // paper's piezo stage, PID, converter and 0..180 V amplifier, 20 ms of PWM
 // at 100 kHz): one candidate gain set at a time with the scalar ise (the
 // baseline, measured in the same run), W at a time in the lanes of
-// ise_batch, and the lanes on two threads. Ratios: items_per_second of a
-// batch row over the scalar row (docs/parallel.md, issue 13's targets).
+// ise_batch (W = 4, 8, 16, 32 and the default), and the lanes on two
+// threads. Ratios: items_per_second of a batch row over the scalar row
+// (docs/parallel.md, issue 13's targets).
 
 #include <sloop/parallel/batch.hpp>
 
@@ -53,8 +54,11 @@ void BM_ise_batch(benchmark::State& state) {
 BENCHMARK(BM_ise_scalar)->Arg(64)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ise_batch<4>)->Args({64, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ise_batch<8>)->Args({64, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ise_batch<32>)->Args({64, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ise_batch<16>)->Args({64, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ise_batch<8>)->Args({1000, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ise_batch<8>)->Args({1000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ise_batch<sloop::default_batch_lanes>)->Name("BM_ise_batch<default_batch_lanes>")->Args({1000, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ise_batch<sloop::default_batch_lanes>)->Name("BM_ise_batch<default_batch_lanes>")->Args({1000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -118,6 +118,19 @@ TEST_CASE("lanes: arithmetic, selects and masks agree with the scalar lane by la
     CHECK(lane_value(l, 3) == 4.0);
     CHECK(std::numeric_limits<L8>::infinity()[5] == std::numeric_limits<double>::infinity());
     CHECK(lane_count_v<L8> == 8);
+    // 16 lanes, held in registers of the native width: every lane reachable.
+    using L16 = lanes<double, 16>;
+    std::array<double, 16> w{};
+    for (int i = 0; i < 16; ++i) w[static_cast<std::size_t>(i)] = i == 11 ? std::numeric_limits<double>::infinity() : 0.5 * i;
+    const L16 l16 = L16::from_array(w);
+    const auto f16 = finite_mask(l16);
+    const L16 sq = l16 * l16 - L16(1.0);
+    for (int i = 0; i < 16; ++i) {
+        CHECK(l16[i] == w[static_cast<std::size_t>(i)]);
+        CHECK(f16[i] == (i != 11));
+        if (i != 11) CHECK(sq[i] == w[static_cast<std::size_t>(i)] * w[static_cast<std::size_t>(i)] - 1.0);
+    }
+    CHECK(l16.to_array() == w);
     CHECK(lane_count_v<double> == 1);
     static_assert(std::is_same_v<real_scalar_t<L8>, double>);
 }
@@ -177,16 +190,20 @@ TEST_CASE("ise_batch: each candidate's ISE is the scalar ise of that candidate",
         auto c = sloop_test::scenario_b_pid();
         c.windup = windup;
         const auto loop = sloop_test::scenario_b_loop(c);
-        for (int n : {1, 7, 8, 9, 21}) {
+        for (int n : {1, 7, 8, 9, 21, 35}) {
             const auto cand = random_gains(g, n);
             const auto want = scalar_ise(loop, cand, h);
-            const auto got8 = ise_batch(loop, std::span<const candidate>(cand), h);
+            const auto got_default = ise_batch(loop, std::span<const candidate>(cand), h);
+            const auto got16 = ise_batch<16>(loop, std::span<const candidate>(cand), h);
+            const auto got8 = ise_batch<8>(loop, std::span<const candidate>(cand), h);
             const auto got4 = ise_batch<4>(loop, std::span<const candidate>(cand), h);
             const auto got1 = ise_batch<1>(loop, std::span<const candidate>(cand), h);
             REQUIRE(got8.size() == cand.size());
             for (std::size_t i = 0; i < cand.size(); ++i) {
                 INFO("windup " << static_cast<int>(windup) << ", n " << n << ", candidate " << i);
                 REQUIRE(std::isfinite(want[i]));
+                REQUIRE(same_cost(got_default[i], want[i]));  // default_batch_lanes
+                REQUIRE(same_cost(got16[i], want[i]));
                 REQUIRE(same_cost(got8[i], want[i]));
                 REQUIRE(same_cost(got4[i], want[i]));
                 REQUIRE(got1[i] == want[i]);  // W = 1 is the scalar path itself

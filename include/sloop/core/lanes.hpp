@@ -3,12 +3,15 @@
 // type for running N independent loops (N candidate gain sets, N sampled
 // plants) through the same generic kernels as double and dual numbers.
 //
-// It wraps libstdc++'s std::experimental::simd with the ABI that
-// simd_abi::deduce_t picks for N values: one zmm register for 8 doubles
-// under AVX-512, two ymm under AVX2, four xmm on plain x86-64. Chosen over
-// xsimd because it needs no dependency beyond the compiler, takes any lane
-// count on any target, and brings the lane-wise masks and where() that the
-// kernels' branches need (docs/parallel.md).
+// It is built on libstdc++'s std::experimental::simd: N values are held in
+// registers of the target's native width when N is a multiple of it (16
+// doubles under AVX-512: two zmm, so one step of the recursion runs two
+// independent dependency chains), else in the simd type that
+// simd_abi::deduce_t picks for N (8 doubles under AVX-512: one zmm).
+// std::experimental::simd was chosen over xsimd because it needs no
+// dependency beyond the compiler, takes any lane count on any target, and
+// brings the lane-wise masks and where() that the kernels' branches need
+// (docs/parallel.md).
 //
 // A comparison gives a lane_mask, never a bool: a kernel's branch is
 // written select(mask, a, b) and runs lane by lane (types.hpp gives the
@@ -27,6 +30,7 @@
 #include <experimental/simd>
 #include <limits>
 #include <ostream>
+#include <type_traits>
 
 // Every operation of a lane type is a few instructions on a register: it
 // must be inlined wherever it is used. GCC stops inlining small functions
@@ -44,99 +48,150 @@ namespace sloop {
 template <class T, int N>
 class lane_mask;
 
+namespace detail {
+// How N lanes are stored: in registers of the target's native width when N
+// is a multiple of it (N = 16 doubles under AVX-512: two zmm, each step of
+// the recursion two independent chains), else in the one simd type that
+// simd_abi::deduce_t picks for N (N = 8 under AVX-512: one zmm). libstdc++'s
+// own fixed_size ABI for N = 16 keeps its masks as bitsets, and ran the ISE
+// kernel slower than 8 lanes.
+template <class T, int N>
+struct lane_storage {
+    using native = std::experimental::native_simd<T>;
+    static constexpr int native_width = static_cast<int>(native::size());
+    static constexpr bool chunked = N > native_width && N % native_width == 0;
+    using chunk = std::conditional_t<chunked, native, std::experimental::simd<T, std::experimental::simd_abi::deduce_t<T, N>>>;
+    static constexpr int width = static_cast<int>(chunk::size());
+    static constexpr int chunks = N / width;
+};
+}  // namespace detail
+
 template <class T, int N>
 class lanes {
     static_assert(N > 0, "lanes<T, N>: the lane count N must be positive");
+    using storage = detail::lane_storage<T, N>;
+    static constexpr int W = storage::width;
+    static constexpr int C = storage::chunks;
 
 public:
     using value_type = T;
-    using simd_type = std::experimental::simd<T, std::experimental::simd_abi::deduce_t<T, N>>;
+    using chunk_type = typename storage::chunk;
     using mask_type = lane_mask<T, N>;
     static constexpr int lane_count = N;
 
-    SLOOP_LANE_INLINE lanes() : v_(T(0)) {}
+    SLOOP_LANE_INLINE lanes() : lanes(T(0)) {}
     // Implicit, so that constants and plain parameters mix with lanes (one value in every lane).
-    SLOOP_LANE_INLINE lanes(T v) : v_(v) {}  // NOLINT(google-explicit-constructor)
-    SLOOP_LANE_INLINE explicit lanes(const simd_type& v) : v_(v) {}
+    SLOOP_LANE_INLINE lanes(T v) {  // NOLINT(google-explicit-constructor)
+        for (int c = 0; c < C; ++c) v_[c] = chunk_type(v);
+    }
 
     [[nodiscard]] SLOOP_LANE_INLINE static lanes from_array(const std::array<T, static_cast<std::size_t>(N)>& a) {
         lanes r;
-        r.v_.copy_from(a.data(), std::experimental::element_aligned);
+        for (int c = 0; c < C; ++c) r.v_[c].copy_from(a.data() + c * W, std::experimental::element_aligned);
         return r;
     }
     [[nodiscard]] SLOOP_LANE_INLINE std::array<T, static_cast<std::size_t>(N)> to_array() const {
         std::array<T, static_cast<std::size_t>(N)> a{};
-        v_.copy_to(a.data(), std::experimental::element_aligned);
+        for (int c = 0; c < C; ++c) v_[c].copy_to(a.data() + c * W, std::experimental::element_aligned);
         return a;
     }
 
-    [[nodiscard]] SLOOP_LANE_INLINE T operator[](int i) const { return v_[static_cast<std::size_t>(i)]; }
-    SLOOP_LANE_INLINE void set(int i, T x) { v_[static_cast<std::size_t>(i)] = x; }
-    [[nodiscard]] SLOOP_LANE_INLINE const simd_type& simd() const { return v_; }
+    [[nodiscard]] SLOOP_LANE_INLINE T operator[](int i) const { return v_[i / W][static_cast<std::size_t>(i % W)]; }
+    SLOOP_LANE_INLINE void set(int i, T x) { v_[i / W][static_cast<std::size_t>(i % W)] = x; }
 
     SLOOP_LANE_INLINE lanes& operator+=(const lanes& b) {
-        v_ += b.v_;
+        for (int c = 0; c < C; ++c) v_[c] += b.v_[c];
         return *this;
     }
     SLOOP_LANE_INLINE lanes& operator-=(const lanes& b) {
-        v_ -= b.v_;
+        for (int c = 0; c < C; ++c) v_[c] -= b.v_[c];
         return *this;
     }
     SLOOP_LANE_INLINE lanes& operator*=(const lanes& b) {
-        v_ *= b.v_;
+        for (int c = 0; c < C; ++c) v_[c] *= b.v_[c];
         return *this;
     }
     SLOOP_LANE_INLINE lanes& operator/=(const lanes& b) {
-        v_ /= b.v_;
+        for (int c = 0; c < C; ++c) v_[c] /= b.v_[c];
         return *this;
     }
 
     friend SLOOP_LANE_INLINE lanes operator+(const lanes& a) { return a; }
-    friend SLOOP_LANE_INLINE lanes operator-(const lanes& a) { return lanes(-a.v_); }
-    friend SLOOP_LANE_INLINE lanes operator+(const lanes& a, const lanes& b) { return lanes(a.v_ + b.v_); }
-    friend SLOOP_LANE_INLINE lanes operator-(const lanes& a, const lanes& b) { return lanes(a.v_ - b.v_); }
-    friend SLOOP_LANE_INLINE lanes operator*(const lanes& a, const lanes& b) { return lanes(a.v_ * b.v_); }
-    friend SLOOP_LANE_INLINE lanes operator/(const lanes& a, const lanes& b) { return lanes(a.v_ / b.v_); }
+    friend SLOOP_LANE_INLINE lanes operator-(const lanes& a) {
+        return map(a, [](const chunk_type& x) { return chunk_type(-x); });
+    }
+    friend SLOOP_LANE_INLINE lanes operator+(lanes a, const lanes& b) { return a += b; }
+    friend SLOOP_LANE_INLINE lanes operator-(lanes a, const lanes& b) { return a -= b; }
+    friend SLOOP_LANE_INLINE lanes operator*(lanes a, const lanes& b) { return a *= b; }
+    friend SLOOP_LANE_INLINE lanes operator/(lanes a, const lanes& b) { return a /= b; }
 
-    friend SLOOP_LANE_INLINE mask_type operator==(const lanes& a, const lanes& b) { return mask_type(a.v_ == b.v_); }
-    friend SLOOP_LANE_INLINE mask_type operator!=(const lanes& a, const lanes& b) { return mask_type(a.v_ != b.v_); }
-    friend SLOOP_LANE_INLINE mask_type operator<(const lanes& a, const lanes& b) { return mask_type(a.v_ < b.v_); }
-    friend SLOOP_LANE_INLINE mask_type operator<=(const lanes& a, const lanes& b) { return mask_type(a.v_ <= b.v_); }
-    friend SLOOP_LANE_INLINE mask_type operator>(const lanes& a, const lanes& b) { return mask_type(a.v_ > b.v_); }
-    friend SLOOP_LANE_INLINE mask_type operator>=(const lanes& a, const lanes& b) { return mask_type(a.v_ >= b.v_); }
+    friend SLOOP_LANE_INLINE mask_type operator==(const lanes& a, const lanes& b) {
+        return compare(a, b, [](const chunk_type& x, const chunk_type& y) { return x == y; });
+    }
+    friend SLOOP_LANE_INLINE mask_type operator!=(const lanes& a, const lanes& b) {
+        return compare(a, b, [](const chunk_type& x, const chunk_type& y) { return x != y; });
+    }
+    friend SLOOP_LANE_INLINE mask_type operator<(const lanes& a, const lanes& b) {
+        return compare(a, b, [](const chunk_type& x, const chunk_type& y) { return x < y; });
+    }
+    friend SLOOP_LANE_INLINE mask_type operator<=(const lanes& a, const lanes& b) {
+        return compare(a, b, [](const chunk_type& x, const chunk_type& y) { return x <= y; });
+    }
+    friend SLOOP_LANE_INLINE mask_type operator>(const lanes& a, const lanes& b) {
+        return compare(a, b, [](const chunk_type& x, const chunk_type& y) { return x > y; });
+    }
+    friend SLOOP_LANE_INLINE mask_type operator>=(const lanes& a, const lanes& b) {
+        return compare(a, b, [](const chunk_type& x, const chunk_type& y) { return x >= y; });
+    }
 
     // Lane-wise select: a where m holds, b elsewhere (?: of each lane).
     friend SLOOP_LANE_INLINE lanes select(const mask_type& m, const lanes& a, const lanes& b) {
-        simd_type r = b.v_;
-        std::experimental::where(m.simd(), r) = a.v_;
-        return lanes(r);
+        lanes r = b;
+        for (int c = 0; c < C; ++c) std::experimental::where(m.chunk(c), r.v_[c]) = a.v_[c];
+        return r;
     }
-
     friend SLOOP_LANE_INLINE lanes clamp_to(const lanes& x, const lanes& lower, const lanes& upper) {
         return select(x < lower, lower, select(x > upper, upper, x));
     }
-
     // acc += inc in the lanes where m holds.
     friend SLOOP_LANE_INLINE void add_where(const mask_type& m, lanes& acc, const lanes& inc) {
-        std::experimental::where(m.simd(), acc.v_) += inc.v_;
+        for (int c = 0; c < C; ++c) std::experimental::where(m.chunk(c), acc.v_[c]) += inc.v_[c];
     }
 
-    friend SLOOP_LANE_INLINE lanes abs(const lanes& a) { return lanes(std::experimental::abs(a.v_)); }
-    friend SLOOP_LANE_INLINE lanes sqrt(const lanes& a) { return lanes(std::experimental::sqrt(a.v_)); }
-    friend SLOOP_LANE_INLINE lanes exp(const lanes& a) { return lanes(std::experimental::exp(a.v_)); }
-    friend SLOOP_LANE_INLINE lanes log(const lanes& a) { return lanes(std::experimental::log(a.v_)); }
-    friend SLOOP_LANE_INLINE lanes sin(const lanes& a) { return lanes(std::experimental::sin(a.v_)); }
-    friend SLOOP_LANE_INLINE lanes cos(const lanes& a) { return lanes(std::experimental::cos(a.v_)); }
-    friend SLOOP_LANE_INLINE lanes tanh(const lanes& a) { return lanes(std::experimental::tanh(a.v_)); }
-    friend SLOOP_LANE_INLINE lanes min(const lanes& a, const lanes& b) { return lanes(std::experimental::min(a.v_, b.v_)); }
-    friend SLOOP_LANE_INLINE lanes max(const lanes& a, const lanes& b) { return lanes(std::experimental::max(a.v_, b.v_)); }
+    friend SLOOP_LANE_INLINE lanes abs(const lanes& a) {
+        return map(a, [](const chunk_type& x) { return std::experimental::abs(x); });
+    }
+    friend SLOOP_LANE_INLINE lanes sqrt(const lanes& a) {
+        return map(a, [](const chunk_type& x) { return std::experimental::sqrt(x); });
+    }
+    friend SLOOP_LANE_INLINE lanes exp(const lanes& a) {
+        return map(a, [](const chunk_type& x) { return std::experimental::exp(x); });
+    }
+    friend SLOOP_LANE_INLINE lanes log(const lanes& a) {
+        return map(a, [](const chunk_type& x) { return std::experimental::log(x); });
+    }
+    friend SLOOP_LANE_INLINE lanes sin(const lanes& a) {
+        return map(a, [](const chunk_type& x) { return std::experimental::sin(x); });
+    }
+    friend SLOOP_LANE_INLINE lanes cos(const lanes& a) {
+        return map(a, [](const chunk_type& x) { return std::experimental::cos(x); });
+    }
+    friend SLOOP_LANE_INLINE lanes tanh(const lanes& a) {
+        return map(a, [](const chunk_type& x) { return std::experimental::tanh(x); });
+    }
+    friend SLOOP_LANE_INLINE lanes min(const lanes& a, const lanes& b) { return select(b < a, b, a); }
+    friend SLOOP_LANE_INLINE lanes max(const lanes& a, const lanes& b) { return select(a < b, b, a); }
     // Eigen's squaredNorm and friends on real scalars.
     friend SLOOP_LANE_INLINE lanes abs2(const lanes& a) { return a * a; }
 
     // Lane-wise finiteness (a kernel's divergence test), and the check of a
     // parameter: every lane finite.
-    friend SLOOP_LANE_INLINE mask_type finite_mask(const lanes& a) { return mask_type(std::experimental::isfinite(a.v_)); }
-    friend SLOOP_LANE_INLINE bool is_finite(const lanes& a) { return std::experimental::all_of(std::experimental::isfinite(a.v_)); }
+    friend SLOOP_LANE_INLINE mask_type finite_mask(const lanes& a) {
+        mask_type m;
+        for (int c = 0; c < C; ++c) m.chunk(c) = std::experimental::isfinite(a.v_[c]);
+        return m;
+    }
+    friend SLOOP_LANE_INLINE bool is_finite(const lanes& a) { return all_lanes(finite_mask(a)); }
     // One lane as a double, for the sentence of an error.
     friend SLOOP_LANE_INLINE double lane_value(const lanes& a, int i) { return static_cast<double>(a[i]); }
 
@@ -147,31 +202,68 @@ public:
     }
 
 private:
-    simd_type v_;
+    template <class F>
+    SLOOP_LANE_INLINE static lanes map(const lanes& a, F f) {
+        lanes r;
+        for (int c = 0; c < C; ++c) r.v_[c] = f(a.v_[c]);
+        return r;
+    }
+    template <class F>
+    SLOOP_LANE_INLINE static mask_type compare(const lanes& a, const lanes& b, F f) {
+        mask_type m;
+        for (int c = 0; c < C; ++c) m.chunk(c) = f(a.v_[c], b.v_[c]);
+        return m;
+    }
+
+    std::array<chunk_type, static_cast<std::size_t>(C)> v_;
 };
 
 template <class T, int N>
 class lane_mask {
+    using storage = detail::lane_storage<T, N>;
+    static constexpr int W = storage::width;
+    static constexpr int C = storage::chunks;
+    using chunk_mask = typename storage::chunk::mask_type;
 public:
-    using simd_mask_type = typename lanes<T, N>::simd_type::mask_type;
+    using chunk_mask_type = chunk_mask;
     static constexpr int lane_count = N;
 
-    SLOOP_LANE_INLINE lane_mask() : m_(false) {}
-    SLOOP_LANE_INLINE explicit lane_mask(bool b) : m_(b) {}
-    SLOOP_LANE_INLINE explicit lane_mask(const simd_mask_type& m) : m_(m) {}
+    SLOOP_LANE_INLINE lane_mask() : lane_mask(false) {}
+    SLOOP_LANE_INLINE explicit lane_mask(bool b) {
+        for (int c = 0; c < C; ++c) m_[c] = chunk_mask(b);
+    }
 
-    [[nodiscard]] SLOOP_LANE_INLINE bool operator[](int i) const { return m_[static_cast<std::size_t>(i)]; }
-    [[nodiscard]] SLOOP_LANE_INLINE const simd_mask_type& simd() const { return m_; }
+    [[nodiscard]] SLOOP_LANE_INLINE bool operator[](int i) const { return m_[i / W][static_cast<std::size_t>(i % W)]; }
+    // The c-th register's mask (lanes c W .. c W + W - 1), for lanes' own operations.
+    [[nodiscard]] SLOOP_LANE_INLINE chunk_mask& chunk(int c) { return m_[static_cast<std::size_t>(c)]; }
+    [[nodiscard]] SLOOP_LANE_INLINE const chunk_mask& chunk(int c) const { return m_[static_cast<std::size_t>(c)]; }
 
-    friend SLOOP_LANE_INLINE lane_mask operator&&(const lane_mask& a, const lane_mask& b) { return lane_mask(a.m_ && b.m_); }
-    friend SLOOP_LANE_INLINE lane_mask operator||(const lane_mask& a, const lane_mask& b) { return lane_mask(a.m_ || b.m_); }
-    friend SLOOP_LANE_INLINE lane_mask operator!(const lane_mask& a) { return lane_mask(!a.m_); }
+    friend SLOOP_LANE_INLINE lane_mask operator&&(lane_mask a, const lane_mask& b) {
+        for (int c = 0; c < C; ++c) a.m_[c] = a.m_[c] && b.m_[c];
+        return a;
+    }
+    friend SLOOP_LANE_INLINE lane_mask operator||(lane_mask a, const lane_mask& b) {
+        for (int c = 0; c < C; ++c) a.m_[c] = a.m_[c] || b.m_[c];
+        return a;
+    }
+    friend SLOOP_LANE_INLINE lane_mask operator!(lane_mask a) {
+        for (int c = 0; c < C; ++c) a.m_[c] = !a.m_[c];
+        return a;
+    }
 
-    friend SLOOP_LANE_INLINE bool any_lane(const lane_mask& m) { return std::experimental::any_of(m.m_); }
-    friend SLOOP_LANE_INLINE bool all_lanes(const lane_mask& m) { return std::experimental::all_of(m.m_); }
+    friend SLOOP_LANE_INLINE bool any_lane(const lane_mask& m) {
+        bool r = false;
+        for (int c = 0; c < C; ++c) r = r || std::experimental::any_of(m.m_[c]);
+        return r;
+    }
+    friend SLOOP_LANE_INLINE bool all_lanes(const lane_mask& m) {
+        bool r = true;
+        for (int c = 0; c < C; ++c) r = r && std::experimental::all_of(m.m_[c]);
+        return r;
+    }
 
 private:
-    simd_mask_type m_;
+    std::array<chunk_mask, static_cast<std::size_t>(C)> m_;
 };
 
 // lanes<double, N> runs on double arithmetic: a loop of it may hold double blocks.

@@ -59,6 +59,13 @@ struct batch_options {
 template <class C>
 using parameters_of = vector<double, C::parameter_count>;
 
+// The default lane count: four registers of the target's native width, so
+// that one step of the recursion runs four independent dependency chains.
+// Measured on the ISE kernel (docs/parallel.md): under AVX-512 (8 doubles a
+// register) 32 lanes give 6.7x the scalar ise, 16 give 5.6x and 8 give 4.7x;
+// on plain x86-64 (SSE2, 2 doubles) 8 lanes are the best, 2.2x.
+inline constexpr int default_batch_lanes = 4 * detail::lane_storage<double, 1>::native_width;
+
 namespace detail {
 
 inline void require_batch_options(std::string_view who, const batch_options& opt) {
@@ -128,7 +135,7 @@ constexpr bool loop_is_lane_safe =
 // loops on double, or on lanes<double, W> for lane-safe loops, and returns
 // the loop's scalar), e.g. [&](const auto& l) { return ise(l, h); }.
 // A non-finite candidate is an error naming it; a diverging loop costs +inf.
-template <int W = 8, ClosedLoop L, class Cost>
+template <int W = default_batch_lanes, ClosedLoop L, class Cost>
     requires Tunable<typename L::controller_type>
 void cost_batch(const L& loop, std::span<const parameters_of<typename L::controller_type>> candidates,
                 const Cost& cost, std::span<double> costs, batch_options opt = {}) {
@@ -174,7 +181,7 @@ void cost_batch(const L& loop, std::span<const parameters_of<typename L::control
     }
 }
 
-template <int W = 8, ClosedLoop L, class Cost>
+template <int W = default_batch_lanes, ClosedLoop L, class Cost>
     requires Tunable<typename L::controller_type>
 [[nodiscard]] std::vector<double> cost_batch(const L& loop,
                                              std::span<const parameters_of<typename L::controller_type>> candidates,
@@ -185,7 +192,7 @@ template <int W = 8, ClosedLoop L, class Cost>
 }
 
 // The sampled ISE, IAE and ITAE of cost/ise.hpp for each candidate.
-template <int W = 8, ClosedLoop L>
+template <int W = default_batch_lanes, ClosedLoop L>
     requires Tunable<typename L::controller_type>
 [[nodiscard]] std::vector<double> ise_batch(const L& loop,
                                             std::span<const parameters_of<typename L::controller_type>> candidates,
@@ -194,7 +201,7 @@ template <int W = 8, ClosedLoop L>
     return cost_batch<W>(loop, candidates, [&](const auto& l) { return ise(l, h, opt.run); }, opt);
 }
 
-template <int W = 8, ClosedLoop L>
+template <int W = default_batch_lanes, ClosedLoop L>
     requires Tunable<typename L::controller_type>
 [[nodiscard]] std::vector<double> iae_batch(const L& loop,
                                             std::span<const parameters_of<typename L::controller_type>> candidates,
@@ -203,7 +210,7 @@ template <int W = 8, ClosedLoop L>
     return cost_batch<W>(loop, candidates, [&](const auto& l) { return iae(l, h, opt.run); }, opt);
 }
 
-template <int W = 8, ClosedLoop L>
+template <int W = default_batch_lanes, ClosedLoop L>
     requires Tunable<typename L::controller_type>
 [[nodiscard]] std::vector<double> itae_batch(const L& loop,
                                              std::span<const parameters_of<typename L::controller_type>> candidates,
@@ -218,7 +225,7 @@ template <int W = 8, ClosedLoop L>
 // them through cost_batch. So a population policy's generation is one
 // batch in lanes and threads:
 //   tune(loop, batched([&](const auto& l) { return ise(l, h); }), differential_evolution{}, lower, upper)
-template <class Cost, int W = 8>
+template <class Cost, int W = default_batch_lanes>
 struct batched_cost {
     Cost cost;
     batch_options options{};
@@ -235,7 +242,7 @@ struct batched_cost {
     }
 };
 
-template <int W = 8, class Cost>
+template <int W = default_batch_lanes, class Cost>
 [[nodiscard]] batched_cost<Cost, W> batched(Cost cost, batch_options options = {}) {
     return {std::move(cost), options};
 }

@@ -18,7 +18,7 @@ namespace sloop {
 
 enum class plant_aggregate { mean, worst };
 
-template <class P, class Cost, int W = 8>
+template <class P, class Cost, int W = default_batch_lanes>
 struct over_plants_cost {
     std::shared_ptr<const std::vector<P>> plants;
     Cost cost;
@@ -65,7 +65,7 @@ private:
 
 // plants: at least one, all of the loop's plant type; cost: a cost of a loop
 // written generically (e.g. [h](const auto& l) { return sloop::ise(l, h); }).
-template <int W = 8, class P, class Cost>
+template <int W = default_batch_lanes, class P, class Cost>
 [[nodiscard]] over_plants_cost<P, Cost, W> over_plants(std::vector<P> plants, Cost cost,
                                                        plant_aggregate aggregate = plant_aggregate::mean) {
     if (plants.empty()) throw std::invalid_argument("over_plants: plants is empty, expected at least one plant");

@@ -91,7 +91,7 @@ inline double finite_or_inf(double j) { return std::isfinite(j) ? j : std::numer
 
 // cost(loop.with_plant(plants[i])) for each plant (all of the loop's plant
 // type); state_space<double> plants of a lane-safe loop run W per recursion.
-template <int W = 8, ClosedLoop L, class Cost>
+template <int W = default_batch_lanes, ClosedLoop L, class Cost>
 void plant_batch(const L& loop, std::span<const typename L::plant_type> plants, const Cost& cost,
                  std::span<double> costs, batch_options opt = {}) {
     using P = typename L::plant_type;
@@ -182,7 +182,7 @@ struct cost_distribution {
 // e.g. a generator seeded with (seed, i), so that plant i is the same
 // whatever the thread count), each closed by the loop's controller and
 // drive, each costed by cost (e.g. [&](const auto& l) { return ise(l, h); }).
-template <int W = 8, ClosedLoop L, class Sampler, class Cost>
+template <int W = default_batch_lanes, ClosedLoop L, class Sampler, class Cost>
 [[nodiscard]] cost_distribution monte_carlo(const L& loop, const Sampler& sampler, long long n, const Cost& cost,
                                             batch_options opt = {}) {
     using P = typename L::plant_type;
@@ -208,7 +208,7 @@ struct cost_map_result {
     [[nodiscard]] double at(std::size_t c, std::size_t r) const { return costs.at(r * values1.size() + c); }
 };
 
-template <int W = 8, ClosedLoop L, class Cost>
+template <int W = default_batch_lanes, ClosedLoop L, class Cost>
     requires Tunable<typename L::controller_type>
 [[nodiscard]] cost_map_result cost_map(const L& loop, int parameter1, const std::vector<double>& values1,
                                        int parameter2, const std::vector<double>& values2, const Cost& cost,
