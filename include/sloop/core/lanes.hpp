@@ -272,14 +272,6 @@ struct real_scalar<lanes<T, N>> {
     using type = T;
 };
 
-// The N values of a lanes, and back; n < N fills the rest with the last value given.
-template <class T, int N>
-[[nodiscard]] lanes<T, N> pack_lanes(const T* values, int n) {
-    lanes<T, N> r;
-    for (int i = 0; i < N; ++i) r.set(i, values[i < n ? i : n - 1]);
-    return r;
-}
-
 }  // namespace sloop
 
 // Limits of the lane type, so that generic code asking for

@@ -122,6 +122,9 @@ void for_each_group(long long n_groups, const batch_options& opt, const MakeWork
 #endif
 }
 
+// A batch's cost: the cost, or +inf for a loop that diverged (NaN included).
+inline double finite_or_inf(double j) { return std::isfinite(j) ? j : std::numeric_limits<double>::infinity(); }
+
 template <class L>
 constexpr bool loop_is_lane_safe =
     lane_safe_v<typename L::controller_type> && lane_safe_v<typename L::drive_type> &&
@@ -151,7 +154,6 @@ void cost_batch(const L& loop, std::span<const parameters_of<typename L::control
                                       "candidates[" + std::to_string(i) + "](" + std::to_string(k) + ")",
                                       candidates[i](k), "a finite parameter value");
     const auto n = static_cast<long long>(candidates.size());
-    const auto finite_or_inf = [](double j) { return std::isfinite(j) ? j : std::numeric_limits<double>::infinity(); };
     if (n == 0) return;
     if constexpr (detail::loop_is_lane_safe<L> && W > 1) {
         using K = lanes<double, W>;
@@ -167,7 +169,7 @@ void cost_batch(const L& loop, std::span<const parameters_of<typename L::control
                 lane_loop.controller = loop.controller.with_parameters(p);
                 const K j = cost(std::as_const(lane_loop));
                 for (int lane = 0; lane < used; ++lane)
-                    costs[static_cast<std::size_t>(first + lane)] = finite_or_inf(j[lane]);
+                    costs[static_cast<std::size_t>(first + lane)] = detail::finite_or_inf(j[lane]);
             };
         });
     } else {
@@ -175,7 +177,7 @@ void cost_batch(const L& loop, std::span<const parameters_of<typename L::control
             auto one = loop.with_controller(loop.controller.with_parameters(candidates[0]));
             return [&, one = std::move(one)](long long i) mutable {
                 one.controller = loop.controller.with_parameters(candidates[static_cast<std::size_t>(i)]);
-                costs[static_cast<std::size_t>(i)] = finite_or_inf(static_cast<double>(cost(std::as_const(one))));
+                costs[static_cast<std::size_t>(i)] = detail::finite_or_inf(static_cast<double>(cost(std::as_const(one))));
             };
         });
     }

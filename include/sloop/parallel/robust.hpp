@@ -27,39 +27,29 @@ struct over_plants_cost {
     template <ClosedLoop L>
     [[nodiscard]] typename L::scalar_type operator()(const L& loop) const {
         using K = typename L::scalar_type;
+        std::vector<K> j(plants->size());
         if constexpr (std::is_same_v<K, double>) {
-            std::vector<double> j(plants->size());
             plant_batch<W>(loop, std::span<const P>(*plants), cost, std::span<double>(j));
-            return combine(j);
         } else {
-            K acc = K(0);
-            bool first = true;
-            for (const auto& p : *plants) {
-                const K j = cost(loop.with_plant(p));
-                if (!is_finite(j)) return K(std::numeric_limits<double>::infinity());
-                if (aggregate == plant_aggregate::mean)
-                    acc += j;
-                else
-                    acc = first ? j : select(j > acc, j, acc);
-                first = false;
-            }
-            return aggregate == plant_aggregate::mean ? K(acc / K(static_cast<double>(plants->size()))) : acc;
+            for (std::size_t i = 0; i < j.size(); ++i) j[i] = cost(loop.with_plant((*plants)[i]));
         }
+        return combine(j);
     }
 
 private:
-    [[nodiscard]] double combine(const std::vector<double>& j) const {
-        double acc = 0.0;
-        bool first = true;
-        for (double x : j) {  // the same order and arithmetic as the dual path
-            if (!std::isfinite(x)) return std::numeric_limits<double>::infinity();
+    // One aggregation for both paths, so that the value on dual numbers is
+    // the value on double: +inf if any plant's loop diverged.
+    template <class K>
+    [[nodiscard]] K combine(const std::vector<K>& j) const {
+        K acc = K(0);
+        for (std::size_t i = 0; i < j.size(); ++i) {
+            if (!is_finite(j[i])) return K(std::numeric_limits<double>::infinity());
             if (aggregate == plant_aggregate::mean)
-                acc += x;
+                acc += j[i];
             else
-                acc = first ? x : (x > acc ? x : acc);
-            first = false;
+                acc = i == 0 ? j[i] : select(j[i] > acc, j[i], acc);
         }
-        return aggregate == plant_aggregate::mean ? acc / static_cast<double>(j.size()) : acc;
+        return aggregate == plant_aggregate::mean ? K(acc / K(static_cast<double>(j.size()))) : acc;
     }
 };
 

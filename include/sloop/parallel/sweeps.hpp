@@ -85,8 +85,6 @@ concept PackablePlant = requires {
     requires std::same_as<P, state_space<double, P::states, P::inputs, P::outputs>>;
 };
 
-inline double finite_or_inf(double j) { return std::isfinite(j) ? j : std::numeric_limits<double>::infinity(); }
-
 }  // namespace detail
 
 // cost(loop.with_plant(plants[i])) for each plant (all of the loop's plant
